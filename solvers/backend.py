@@ -1,0 +1,95 @@
+"""The contract every backend module fulfils, and the generic re-solve."""
+
+from __future__ import annotations
+
+from time import perf_counter
+
+import numpy as np
+
+from .errors import SolverError
+from .program import ConicProgram, ProgramClass
+from .solution import Solution, Status
+
+
+class Backend:
+    """One solver behind the neutral program.
+
+    Subclasses set `name` and `classes` and implement `solve`; those that can
+    reuse a factorisation or a solver instance override `prepare`.
+    """
+
+    name: str = ""
+    classes: frozenset = frozenset()
+    #: whether the solver returns duals y (MILP never does)
+    duals: bool = True
+
+    def solve(self, program: ConicProgram, options: dict) -> Solution:  # pragma: no cover
+        raise NotImplementedError
+
+    def prepare(self, program: ConicProgram, options: dict) -> "PreparedSolver":
+        return PreparedSolver(self, program, options)
+
+    def check_class(self, program: ConicProgram):
+        """Raise SolverError when this backend cannot solve the program's class."""
+        if program.kind not in self.classes:
+            from .registry import backends_for
+
+            able = ", ".join(backends_for(program.kind)) or "none installed"
+            raise SolverError(
+                f"backend {self.name!r} cannot solve {program.kind} programs "
+                f"(it solves {', '.join(sorted(map(str, self.classes)))}); "
+                f"backends that can: {able}"
+            )
+
+    def __repr__(self):
+        return f"<backend {self.name}: {', '.join(sorted(map(str, self.classes)))}>"
+
+
+class PreparedSolver:
+    """A program's structure bound to one backend, re-solved with new numbers.
+
+    ``solve(q=..., A=..., b=..., P=...)`` takes new data of the same sparsity
+    (A and P as matrices of the same pattern, or as the vector of their CSC
+    nonzeros). This generic version re-solves from scratch; backends that can
+    update their solver in place subclass it, and say so in `reuses`.
+    """
+
+    reuses = False
+
+    def __init__(self, backend: Backend, program: ConicProgram, options: dict):
+        backend.check_class(program)
+        self.backend = backend
+        self.program = program
+        self.options = dict(options)
+
+    def solve(self, q=None, A=None, b=None, P=None) -> Solution:
+        if q is not None or A is not None or b is not None or P is not None:
+            self.program = self.program.with_data(q=q, A=A, b=b, P=P)
+        return self.backend.solve(self.program, self.options)
+
+    def __repr__(self):
+        return f"<prepared {self.program!r} on {self.backend.name} (reuses={self.reuses})>"
+
+
+def objective_of(program: ConicProgram, x):
+    """½ xᵀ P x + qᵀ x, or nan when x is None."""
+    if x is None:
+        return float("nan")
+    value = float(program.q @ x)
+    if program.P is not None:
+        value += 0.5 * float(x @ (program.P @ x))
+    return value
+
+
+def finite_or_none(v, size):
+    """An array of floats of the given size, or None when the solver gave none."""
+    if v is None:
+        return None
+    arr = np.asarray(v, dtype=float).ravel()
+    if arr.shape[0] != size or not np.isfinite(arr).all():
+        return None
+    return arr
+
+
+__all__ = ["Backend", "PreparedSolver", "objective_of", "finite_or_none",
+           "Solution", "Status", "SolverError", "ProgramClass", "perf_counter"]
