@@ -18,7 +18,7 @@ import importlib.util
 from .errors import SolverError
 from .program import ConicProgram, ProgramClass
 
-_DIRECT = {
+DIRECT_BACKENDS = _DIRECT = {
     "clarabel": ("solvers.clarabel_", "clarabel"),
     "highs": ("solvers.highs_", "highspy"),
     "osqp": ("solvers.osqp_", "osqp"),

@@ -1,0 +1,1 @@
+"""Benchmarks of the closure toolkit (run as scripts or `python -m benchmarks ...`)."""

@@ -1,0 +1,100 @@
+"""Speed of `force_closure` against the bare solver call and a fresh cvxpy problem.
+
+For random 3D grasps of 4 hard contacts (μ = 0.5) with 8-edge cones (LP) and
+exact cones (SOCP), and random planar frictionless grasps of 4 contacts (the
+null-space fast path), prints the median time per call of:
+
+- ``force_closure`` (validation, wrench matrix, program build, solve,
+  certificate check),
+- the bare solver call inside it (`Solution.solve_time`),
+- the same test written directly as a fresh cvxpy problem and solved with
+  the same solver.
+
+    python -m benchmarks.closure_speed [--grasps 50]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import cvxpy as cp
+import numpy as np
+
+import solvers
+from benchmarks.common import (machine, markdown_table, random_planar_frictionless,
+                               random_spatial_grasp)
+from closure import force_closure, wrench_matrix
+
+
+def cvxpy_closure(contacts, cone, solver):
+    """The margin test written by hand in cvxpy, built fresh every call."""
+    mu = contacts.friction
+    if cone == "exact":
+        G = wrench_matrix(contacts, "exact").matrix
+        k = len(contacts)
+        f = cp.Variable((k, 3))
+        s = cp.Variable()
+        cons = [G @ cp.vec(f.T, order="F") == 0, cp.sum(f[:, 0]) == 1]
+        cons += [cp.SOC(mu[i] * (f[i, 0] - s), f[i, 1:]) for i in range(k)]
+    else:
+        W = wrench_matrix(contacts, cone).matrix
+        lam = cp.Variable(W.shape[1])
+        s = cp.Variable()
+        cons = [W @ lam == 0, cp.sum(lam) == 1, lam >= s]
+    problem = cp.Problem(cp.Maximize(s), cons)
+    problem.solve(solver=solver)
+    return problem.value
+
+
+def timed(fn, items, repeat):
+    per_item = []
+    for item in items:
+        fn(item)
+        ts = []
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            fn(item)
+            ts.append(time.perf_counter() - t0)
+        per_item.append(statistics.median(ts))
+    return statistics.median(per_item)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--grasps", type=int, default=50)
+    parser.add_argument("--repeat", type=int, default=20)
+    args = parser.parse_args(argv)
+    print(f"machine: {machine()}\n")
+    spatial = [random_spatial_grasp(4, 0.5, seed=s) for s in range(args.grasps)]
+    planar = [random_planar_frictionless(4, seed=s) for s in range(args.grasps)]
+    rows = []
+    cases = [("3D, 4 hard, 8 edges (LP)", spatial, 8, solvers.default_backend("LP"), "HIGHS"),
+             ("3D, 4 hard, 8 edges (LP)", spatial, 8, "clarabel", "CLARABEL"),
+             ("3D, 4 hard, exact (SOCP)", spatial, "exact", "clarabel", "CLARABEL")]
+    for label, grasps, cone, backend, cvx_solver in cases:
+        results = [force_closure(g, cone=cone, solver=backend) for g in grasps]
+        t_call = timed(lambda g: force_closure(g, cone=cone, solver=backend), grasps, args.repeat)
+        bare = statistics.median(r.solution.solve_time for r in
+                                 (force_closure(g, cone=cone, solver=backend) for g in grasps)
+                                 if r.solution is not None)
+        t_cvx = timed(lambda g: cvxpy_closure(g, cone, cvx_solver), grasps[:10],
+                      max(3, args.repeat // 5))
+        closed = sum(r.closed for r in results)
+        rows.append((label, backend, f"{t_call * 1e6:.0f}", f"{bare * 1e6:.0f}",
+                     f"{t_call / bare:.2f}", f"{t_cvx * 1e6:.0f} ({cvx_solver})",
+                     f"{t_cvx / t_call:.0f}x", f"{closed}/{len(grasps)}"))
+    t_fast = timed(lambda g: force_closure(g), planar, args.repeat)
+    t_cvx = timed(lambda g: cvxpy_closure(g, 8, "HIGHS"), planar[:10], max(3, args.repeat // 5))
+    closed = sum(force_closure(g).closed for g in planar)
+    rows.append(("2D, 4 frictionless (null space)", "nullspace", f"{t_fast * 1e6:.0f}", "—",
+                 "—", f"{t_cvx * 1e6:.0f} (HIGHS)", f"{t_cvx / t_fast:.0f}x",
+                 f"{closed}/{len(planar)}"))
+    print(markdown_table(("grasps", "backend", "force_closure µs", "bare solver µs",
+                          "call / bare", "fresh cvxpy µs", "speed-up vs cvxpy", "closed"), rows))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

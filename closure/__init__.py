@@ -1,0 +1,20 @@
+"""Grasp and fixture closure as convex programs.
+
+>>> import numpy as np
+>>> from closure import ContactSet, force_closure
+>>> square = ContactSet([[-1, 0], [1, 0]], [[1, 0], [-1, 0]], friction=0.5)
+>>> force_closure(square).closed
+True
+"""
+
+from .analysis import CertificateError, equilibrium, force_closure, form_closure
+from .certificates import Certificate
+from .contacts import ContactSet, concatenate
+from .results import ClosureResult, EquilibriumResult
+from .wrenches import WrenchMatrix, wrench_matrix
+
+__all__ = [
+    "ContactSet", "concatenate", "wrench_matrix", "WrenchMatrix",
+    "force_closure", "form_closure", "equilibrium",
+    "ClosureResult", "EquilibriumResult", "Certificate", "CertificateError",
+]

@@ -1,0 +1,309 @@
+"""Force closure, first-order form closure and equilibrium.
+
+Each answer comes from a convex program on the `solvers` layer (or, for a
+polyhedral basis of exactly d_w + 1 generators, from the null space of the
+wrench matrix) and carries a certificate re-checked in numpy
+(`closure.certificates`) before it is returned. A backend whose answer fails
+the check is replaced by another; when none passes, `CertificateError` says
+why.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+import solvers
+
+from .certificates import Certificate, check_internal_force, check_unresisted, cone_slacks
+from .cones import cone_basis, check_cone
+from .contacts import ContactSet
+from .programs import equilibrium_program, margin_program, separating_program
+from .results import ClosureResult, EquilibriumResult
+from .wrenches import basis_wrenches, reference
+
+#: relative threshold on singular values below which W is rank deficient
+RANK_TOL = 1e-9
+#: allowed dual-cone violation of a unit unresisted-wrench direction
+CERT_TOL = 1e-6
+
+
+class CertificateError(RuntimeError):
+    """No backend produced an answer whose certificate passes the numpy check."""
+
+
+def _setup(contacts, cone, center, scale):
+    if not isinstance(contacts, ContactSet):
+        raise ValueError(f"contacts must be a ContactSet, got {type(contacts).__name__}")
+    cone = check_cone(cone)
+    c, rho = reference(contacts, center, scale)
+    basis = cone_basis(contacts, cone)
+    W = basis_wrenches(contacts, basis, c, rho)
+    return cone, basis, W, c, rho
+
+
+def _check_tol(tol):
+    tol = float(tol)
+    if not np.isfinite(tol) or tol < 0:
+        raise ValueError(f"tol must be a finite number >= 0, got {tol!r}")
+    return tol
+
+
+def contact_forces(contacts, basis, weights):
+    """Per-contact forces (k, d) and torsional moments (k,) from basis weights."""
+    k, d = len(contacts), contacts.dim
+    forces = np.zeros((k, d))
+    np.add.at(forces, basis.owner, weights[:, None] * basis.forces)
+    torsion = np.bincount(basis.owner, weights * basis.moments, minlength=k)
+    return forces, torsion
+
+
+def _rank(W):
+    d_w, N = W.shape
+    sigma = np.linalg.svd(W, compute_uv=False) if N else np.zeros(0)
+    if sigma.size < d_w:
+        sigma = np.concatenate([sigma, np.zeros(d_w - sigma.size)])
+    top = sigma[0] if sigma.size else 0.0
+    rank = int((sigma > RANK_TOL * max(1.0, top)).sum())
+    return rank, float(sigma[d_w - 1]), RANK_TOL * max(1.0, top)
+
+
+def _backend_order(kind, solver):
+    """The requested (or default) backend, then up to two direct ones to retry with."""
+    first = solver if solver is not None else solvers.default_backend(kind)
+    order = [first]
+    for name in solvers.registry.DEFAULT_ORDER[kind]:
+        if len(order) >= 3:
+            break
+        if name == first or name not in solvers.registry.DIRECT_BACKENDS:
+            continue
+        try:
+            if kind in solvers.get_backend(name).classes:
+                order.append(name)
+        except solvers.SolverError:
+            continue
+    return order
+
+
+def force_closure(contacts, cone="exact", solver=None, tol=1e-7, center=None, scale=None,
+                  **options) -> ClosureResult:
+    """Decide force closure of a grasp (Murray, Li and Sastry, Prop. 5.2).
+
+    Solves DESIGN.md's margin program: maximise s subject to W x = 0,
+    Σ normal forces = 1, x − s·e ∈ K; closed ⇔ s* > tol and rank W = d_w.
+    Exact 3D friction cones make it an SOCP, polyhedral cones (cone=m) and
+    frictionless contacts an LP; in the plane the cone is always the exact
+    pair of edges n ± μt.
+
+    Parameters
+    ----------
+    contacts : ContactSet
+    cone : "exact" or int m ≥ 3
+    solver : str, optional
+        A backend name (`solvers.available_backends()`); None picks the default.
+    tol : float
+        Margin threshold.
+    center, scale : optional
+        Torque reference point and scale (see `closure.wrenches`); the
+        answer does not depend on them.
+    **options
+        Passed to the solver (``tol`` there is named ``solver_tol``).
+
+    Returns
+    -------
+    ClosureResult
+        With a re-checked certificate. A grasp with rank W < d_w, or with a
+        polyhedral basis of exactly d_w + 1 generators, is decided from the
+        SVD / null space of W without a solver (backend "rank"/"nullspace").
+    """
+    tol = _check_tol(tol)
+    cone, basis, W, c, rho = _setup(contacts, cone, center, scale)
+    d_w, N = W.shape
+    rank, sigma_min, rank_tol = _rank(W)
+    common = dict(rank=rank, wrench_dim=d_w, cone=cone, center=c, scale=rho, tol=tol)
+    if rank < d_w:
+        u = np.linalg.svd(W)[0][:, -1] if N else np.eye(d_w)[0]
+        cert, why = check_unresisted(W, basis, u, 0.0, CERT_TOL)
+        if cert is None:  # pragma: no cover - a left null vector always passes
+            raise CertificateError(f"rank-deficient grasp but its null direction fails: {why}")
+        return ClosureResult(False, float("nan"), None, None, cert, None, backend="rank", **common)
+    if basis.is_polyhedral and N == d_w + 1:
+        return _nullspace_closure(contacts, basis, W, sigma_min, rank_tol, common)
+    if "solver_tol" in options:
+        options["tol"] = options.pop("solver_tol")
+    program = margin_program(W, basis)
+    reasons = []
+    for name in _backend_order(program.kind, solver):
+        sol = solvers.solve(program, name, **options)
+        result, why = _interpret_margin(contacts, basis, W, sol, sigma_min, rank_tol, common,
+                                        options)
+        if result is not None:
+            return result
+        reasons.append(f"{name}: {why}")
+    raise CertificateError("no backend gave a checkable force-closure answer: " + "; ".join(reasons))
+
+
+def _interpret_margin(contacts, basis, W, sol, sigma_min, rank_tol, common, options):
+    d_w, N = W.shape
+    tol = common["tol"]
+    if sol.status.is_optimal and sol.x is not None:
+        s = float(sol.x[N])
+        if s > tol:
+            cert, why = check_internal_force(W, basis, sol.x[:N], sigma_min, rank_tol)
+            if cert is None:
+                return None, f"margin {s:.3g} but certificate fails: {why}"
+            forces, torsion = contact_forces(contacts, basis, cert.weights)
+            return ClosureResult(True, s, forces, torsion, cert, sol, backend=sol.backend,
+                                 **common), ""
+        margin = s
+    elif sol.status.is_infeasible:
+        margin = -np.inf
+    else:
+        return None, f"solver status {sol.status}"
+    u = sol.y[:d_w] if sol.y is not None else None
+    cert, why = check_unresisted(W, basis, u, sigma_min, CERT_TOL)
+    if cert is None:
+        cert, why2 = _separating_direction(W, basis, sigma_min, sol.backend, options)
+        if cert is None:
+            return None, f"margin {margin:.3g} but no unresisted wrench: {why}; {why2}"
+    return ClosureResult(False, margin, None, None, cert, sol, backend=sol.backend, **common), ""
+
+
+def _separating_direction(W, basis, sigma_min, backend, options):
+    program = separating_program(W, basis)
+    try:
+        sol = solvers.solve(program, backend if program.kind in
+                            solvers.get_backend(backend).classes else None, **options)
+    except solvers.SolverError as exc:
+        return None, f"separating program failed: {exc}"
+    if not sol.ok or sol.x is None:
+        return None, f"separating program status {sol.status}"
+    return check_unresisted(W, basis, sol.x, sigma_min, CERT_TOL)
+
+
+def _nullspace_closure(contacts, basis, W, sigma_min, rank_tol, common):
+    """d_w + 1 generators of full rank: one null vector v decides closure.
+
+    Closed ⇔ v has one strict sign; then λ = v / Σv is the only internal
+    force with unit normal total and the margin is min λ. Otherwise, with
+    λᵢ > 0 > λⱼ, z = |λⱼ| eᵢ + λᵢ eⱼ ≥ 0 is orthogonal to v, hence in the
+    range of Wᵀ, and u solving Wᵀu = z is an unresisted direction (z = eᵢ
+    when some λᵢ = 0).
+    """
+    tol = common["tol"]
+    v = np.linalg.svd(W)[2][-1]
+    total = v.sum()
+    lam = v / total if abs(total) > 1e-12 else v
+    margin = float(lam.min()) if abs(total) > 1e-12 else -np.inf
+    if margin > tol:
+        cert, why = check_internal_force(W, basis, lam, sigma_min, rank_tol)
+        if cert is None:
+            raise CertificateError(f"null-space internal force fails its check: {why}")
+        forces, torsion = contact_forces(contacts, basis, cert.weights)
+        return ClosureResult(True, margin, forces, torsion, cert, None, backend="nullspace",
+                             **common)
+    scale = np.abs(lam).max()
+    pos = np.flatnonzero(lam > 1e-9 * scale)
+    neg = np.flatnonzero(lam < -1e-9 * scale)
+    z = np.zeros_like(lam)
+    if pos.size and neg.size:
+        i, j = pos[0], neg[0]
+        z[i], z[j] = -lam[j], lam[i]
+    else:
+        z[int(np.argmin(np.abs(lam)))] = 1.0
+    u = np.linalg.lstsq(W.T, z, rcond=None)[0]
+    cert, why = check_unresisted(W, basis, u, sigma_min, CERT_TOL)
+    if cert is None:
+        raise CertificateError(f"null-space unresisted direction fails its check: {why}")
+    return ClosureResult(False, margin, None, None, cert, None, backend="nullspace", **common)
+
+
+def form_closure(contacts, solver=None, tol=1e-7, center=None, scale=None, **options):
+    """First-order form closure: frictionless force closure on the same points and normals.
+
+    The friction and model of `contacts` are ignored (Mason: frictionless
+    force closure ≡ first-order form closure).
+    """
+    if not isinstance(contacts, ContactSet):
+        raise ValueError(f"contacts must be a ContactSet, got {type(contacts).__name__}")
+    return force_closure(contacts.frictionless(), cone="exact", solver=solver, tol=tol,
+                         center=center, scale=scale, **options)
+
+
+_OBJECTIVES = ("feasible", "max_normal", "sum_squares")
+
+
+def equilibrium(contacts, wrench, cone="exact", objective="feasible", solver=None, center=None,
+                scale=None, **options) -> EquilibriumResult:
+    """Contact forces in the cones that balance an external wrench.
+
+    Finds fᵢ ∈ Kᵢ with Σ wrench(fᵢ) + w_ext = 0, and among them, by
+    `objective`: any ("feasible", LP/SOCP), the one minimising the largest
+    normal force ("max_normal", LP/SOCP) or Σ‖fᵢ‖² ("sum_squares", QP or QP
+    with SOC constraints).
+
+    Parameters
+    ----------
+    wrench : (d_w,) array
+        External wrench (force, torque about `center`) in physical units:
+        (fx, fy, τz) in the plane, (f, τ) in space. Gravity m·g acting at
+        the centre of mass is (m g, 0) with center = the centre of mass.
+    center : array, optional
+        Point the torque of `wrench` is taken about (default: the mean of
+        the contact points). The torque scale ρ does not change the forces.
+
+    Returns
+    -------
+    EquilibriumResult
+        Forces re-checked in numpy, or, when no forces exist, a certificate
+        u (Wᵢᵀu ∈ Kᵢ*, uᵀw > 0).
+    """
+    if objective not in _OBJECTIVES:
+        raise ValueError(f"objective must be one of {_OBJECTIVES}, got {objective!r}")
+    cone, basis, W, c, rho = _setup(contacts, cone, center, scale)
+    d_w, N = W.shape
+    w = np.asarray(wrench, dtype=float)
+    if w.shape != (d_w,) or not np.isfinite(w).all():
+        raise ValueError(f"wrench must be a finite array of shape ({d_w},), got {np.shape(wrench)}")
+    w_scaled = w.copy()
+    w_scaled[contacts.dim:] /= rho
+    program = equilibrium_program(W, basis, w_scaled, objective, len(contacts))
+    reasons = []
+    for name in _backend_order(program.kind, solver):
+        sol = solvers.solve(program, name, **options)
+        result, why = _interpret_equilibrium(contacts, basis, W, w_scaled, sol, objective,
+                                             (cone, c, rho))
+        if result is not None:
+            return result
+        reasons.append(f"{name}: {why}")
+    raise CertificateError("no backend gave a checkable equilibrium answer: " + "; ".join(reasons))
+
+
+def _interpret_equilibrium(contacts, basis, W, w, sol, objective, conventions):
+    cone, c, rho = conventions
+    d_w, N = W.shape
+    scale = 1.0 + float(np.abs(w).max(initial=0.0))
+    if sol.status.is_optimal and sol.x is not None:
+        x = sol.x[:N]
+        residual = float(np.linalg.norm(W @ x + w))
+        slack = float(cone_slacks(x, basis).min(initial=0.0))
+        if residual > 1e-6 * scale or slack < -1e-7 * scale:
+            return None, f"forces fail the check (residual={residual:.2e}, cone slack={slack:.2e})"
+        forces, torsion = contact_forces(contacts, basis, x)
+        normal = np.einsum("ij,ij->i", forces, contacts.normals)
+        return EquilibriumResult(True, forces, torsion, float(normal.max(initial=0.0)), objective,
+                                 residual, None, sol, cone, c, rho, sol.backend), ""
+    if sol.status.is_infeasible and sol.y is not None:
+        u = sol.y[:d_w]
+        norm = np.linalg.norm(u)
+        if norm > 0 and float(u @ w) / norm > 1e-9:
+            cert, why = check_unresisted(W, basis, u, 0.0, CERT_TOL)
+            if cert is not None:
+                return EquilibriumResult(False, None, None, float("nan"), objective, float("nan"),
+                                         cert, sol, cone, c, rho, sol.backend), ""
+            return None, f"infeasible but the certificate fails: {why}"
+        return None, "infeasible but the certificate has no positive load component"
+    return None, f"solver status {sol.status}"
+
+
+__all__ = ["force_closure", "form_closure", "equilibrium", "CertificateError", "contact_forces",
+           "Certificate"]

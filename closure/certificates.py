@@ -1,0 +1,99 @@
+"""Certificates of closure and of its failure, checked in plain numpy.
+
+- Closed: weights x of the cone basis with W x ≈ 0, Σ_normal x = 1, strictly
+  inside every cone, and rank W = d_w. The residual r = W x is absorbed by
+  the correction δ = −W⁺ r, ‖δ‖ ≤ ‖r‖/σ_min(W); x + δ is still inside every
+  cone when the interior slack exceeds 2‖r‖/σ_min (a unit change of x moves
+  c − ‖t‖ by at most √2). So the check proves that an exact internal force
+  strictly inside the cones exists, which with full rank is force closure
+  (Murray, Li and Sastry, Prop. 5.2).
+- Not closed: a unit wrench direction u with Wᵢᵀu ∈ Kᵢ* for every cone (up to
+  `tol`): no contact force has a negative component along u, so an external
+  wrench along u cannot be resisted.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .cones import ConeBasis
+
+
+@dataclass(frozen=True, repr=False)
+class Certificate:
+    """Evidence for a closure answer, re-checked before it is returned.
+
+    Attributes
+    ----------
+    kind : str
+        "internal_force" (closed) or "unresisted_wrench" (not closed).
+    weights : (N,) array or None
+        Cone-basis weights of the internal force (closed).
+    wrench : (d_w,) array or None
+        Unit wrench direction u that cannot be resisted (not closed).
+    residual : float
+        ‖W x‖₂ (closed) or the worst dual-cone violation of u (not closed).
+    slack : float
+        Smallest interior slack of the weights (closed) or the smallest
+        dual-cone slack of Wᵀu (not closed).
+    sigma_min : float
+        Smallest singular value of W (0 when rank deficient).
+    """
+
+    kind: str
+    weights: np.ndarray | None
+    wrench: np.ndarray | None
+    residual: float
+    slack: float
+    sigma_min: float
+
+    def __repr__(self):
+        return (f"Certificate({self.kind}, residual={self.residual:.2e}, slack={self.slack:.3g}, "
+                f"sigma_min={self.sigma_min:.3g})")
+
+
+def cone_slacks(values, basis: ConeBasis):
+    """Per cone: value itself for generators, v₀ − ‖v₁:‖ for each SOC block."""
+    n0 = basis.n_nonneg
+    out = [values[:n0]]
+    if basis.soc_sizes:
+        sizes = np.asarray(basis.soc_sizes)
+        start = n0 + np.cumsum(sizes) - sizes
+        rest = values[n0:]
+        sq = np.add.reduceat(rest * rest, start - n0) - rest[start - n0] ** 2
+        out.append(values[start] - np.sqrt(np.maximum(sq, 0.0)))
+    return np.concatenate(out)
+
+
+def check_internal_force(W, basis, weights, sigma_min, rank_tol):
+    """A closed certificate for `weights`, or None with the reason it fails."""
+    if weights is None or weights.shape != (W.shape[1],) or not np.isfinite(weights).all():
+        return None, "no finite weights"
+    if sigma_min <= rank_tol:
+        return None, f"wrench matrix rank deficient (sigma_min={sigma_min:.3g})"
+    total = float(weights[basis.normal].sum())
+    if not total > 0:
+        return None, "normal forces do not add up to a positive total"
+    x = weights / total
+    residual = float(np.linalg.norm(W @ x))
+    slack = float(cone_slacks(x, basis).min(initial=np.inf))
+    if not slack > 2.0 * residual / sigma_min:
+        return None, (f"internal force not strictly inside the cones after the residual is "
+                      f"absorbed (slack={slack:.3g}, residual={residual:.3g})")
+    return Certificate("internal_force", x, None, residual, slack, sigma_min), ""
+
+
+def check_unresisted(W, basis, u, sigma_min, tol):
+    """A not-closed certificate for direction u, or None with the reason it fails."""
+    if u is None or u.shape != (W.shape[0],) or not np.isfinite(u).all():
+        return None, "no finite direction"
+    norm = float(np.linalg.norm(u))
+    if norm <= 1e-12:
+        return None, "direction is zero"
+    u = u / norm
+    slack = float(cone_slacks(W.T @ u, basis).min(initial=np.inf))
+    if slack < -tol:
+        return None, f"direction violates a dual cone by {-slack:.3g}"
+    return Certificate("unresisted_wrench", None, u, max(0.0, -slack), slack, sigma_min), ""

@@ -1,0 +1,55 @@
+"""The `closure` command: `closure demo`, `closure backends`."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+
+def _demo(args):
+    from .analysis import force_closure
+    from .examples import catalog
+
+    rows = []
+    for name, contacts, cone in catalog():
+        start = time.perf_counter()
+        result = force_closure(contacts, cone=cone, solver=args.solver)
+        elapsed = time.perf_counter() - start
+        rows.append((name, f"{contacts.dim}D", str(len(contacts)), str(cone),
+                     "yes" if result.closed else "no", f"{result.margin:.4g}", result.backend,
+                     f"{elapsed * 1e3:.2f}"))
+    header = ("grasp", "dim", "k", "cone", "closed", "margin", "solver", "ms")
+    widths = [max(len(r[i]) for r in rows + [header]) for i in range(len(header))]
+    line = "  ".join(h.ljust(w) for h, w in zip(header, widths))
+    print(line)
+    print("-" * len(line))
+    for r in rows:
+        print("  ".join(c.ljust(w) for c, w in zip(r, widths)))
+    print("\nmargin: the force-closure program's value s*; nan where the wrench matrix is rank"
+          " deficient\n(decided by its SVD, solver 'rank'); 'nullspace': decided without a solver.")
+    return 0
+
+
+def _backends(args):
+    import solvers
+
+    for name, classes in solvers.available_backends().items():
+        print(f"{name:24s} {', '.join(sorted(map(str, classes)))}")
+    return 0
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="closure", description="Grasp and fixture closure.")
+    sub = parser.add_subparsers(dest="command", required=True)
+    demo = sub.add_parser("demo", help="analyse the built-in textbook grasps")
+    demo.add_argument("--solver", default=None, help="backend name (see `closure backends`)")
+    demo.set_defaults(func=_demo)
+    backends = sub.add_parser("backends", help="list installed solver backends")
+    backends.set_defaults(func=_backends)
+    args = parser.parse_args(argv)
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,116 @@
+"""The closure questions as `solvers.ConicProgram` instances.
+
+Matrices are assembled directly in CSC from the cone basis, with no
+intermediate COO or dense step, since these builders sit on the hot path of
+every closure test.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+import solvers
+from solvers import SOC, ConicProgram, NonNeg, Zero
+
+from .cones import ConeBasis
+
+
+def cone_list(basis: ConeBasis):
+    """The cones of the basis's weights: NonNeg for generators, then SOC blocks."""
+    cones = [NonNeg(basis.n_nonneg)] if basis.n_nonneg else []
+    cones.extend(SOC(size) for size in basis.soc_sizes)
+    return cones
+
+
+def margin_program(W, basis: ConeBasis) -> ConicProgram:
+    """The force-closure margin program of DESIGN.md.
+
+    Variables (x, s), x the weights of the basis columns::
+
+        maximize  s
+        subject to  W x = 0,   Σ_normal x = 1,   x − s·e ∈ K,
+
+    e the cone axes (every generator, and the first column of every SOC
+    block). Rows: d_w + 1 equalities, then one cone row per column. The
+    dual of the first d_w rows is the unresisted wrench direction u when
+    s* ≤ 0 (Gᵢᵀu = yᵢ − s* e₁ ∈ Kᵢ*).
+    """
+    d_w, N = W.shape
+    width = d_w + 2
+    rows = np.empty((N, width), dtype=np.int32)
+    rows[:, :d_w] = np.arange(d_w, dtype=np.int32)
+    rows[:, d_w] = d_w
+    rows[:, d_w + 1] = d_w + 1 + np.arange(N, dtype=np.int32)
+    vals = np.empty((N, width))
+    vals[:, :d_w] = W.T
+    vals[:, d_w] = basis.normal
+    vals[:, d_w + 1] = -1.0
+    axis_rows = d_w + 1 + np.flatnonzero(basis.normal).astype(np.int32)
+    indices = np.concatenate([rows.ravel(), axis_rows])
+    data = np.concatenate([vals.ravel(), np.ones(axis_rows.size)])
+    indptr = np.empty(N + 2, dtype=np.int32)
+    indptr[: N + 1] = np.arange(0, (N + 1) * width, width, dtype=np.int32)[: N + 1]
+    indptr[N + 1] = indices.size
+    m = d_w + 1 + N
+    A = sp.csc_matrix((data, indices, indptr), shape=(m, N + 1))
+    b = np.zeros(m)
+    b[d_w] = 1.0
+    q = np.zeros(N + 1)
+    q[N] = -1.0
+    return ConicProgram._trusted(q, A, b, [Zero(d_w + 1)] + cone_list(basis))
+
+
+def equilibrium_program(W, basis: ConeBasis, wrench, objective="feasible",
+                        owner_count=None) -> ConicProgram:
+    """Contact weights x in the cones with W x + w_ext = 0.
+
+    objective:
+      - "feasible": no cost;
+      - "max_normal": minimise t with every contact's normal force ≤ t
+        (an extra variable t and one row per contact);
+      - "sum_squares": minimise Σᵢ ‖fᵢ‖², fᵢ = Σ_j x_j f_j over contact i's
+        columns (P = 2 FᵀF, F the sparse map from weights to stacked forces).
+    """
+    d_w, N = W.shape
+    k = int(owner_count if owner_count is not None else basis.owner.max(initial=-1) + 1)
+    Wblk = sp.csc_matrix(W)
+    neg_eye = -sp.identity(N, format="csc")
+    cones = [Zero(d_w)] + cone_list(basis)
+    if objective == "max_normal":
+        normal_cols = np.flatnonzero(basis.normal)
+        T = sp.csc_matrix((np.ones(normal_cols.size), (basis.owner[normal_cols], normal_cols)),
+                          shape=(k, N))
+        A = sp.bmat([[Wblk, None], [neg_eye, None], [T, -np.ones((k, 1))]], format="csc")
+        b = np.concatenate([-wrench, np.zeros(N + k)])
+        q = np.zeros(N + 1)
+        q[N] = 1.0
+        cones = cones + [NonNeg(k)]
+        return ConicProgram(q, A, b, cones)
+    A = sp.vstack([Wblk, neg_eye], format="csc")
+    b = np.concatenate([-wrench, np.zeros(N)])
+    q = np.zeros(N)
+    P = None
+    if objective == "sum_squares":
+        d = basis.forces.shape[1]
+        rows = (basis.owner[:, None] * d + np.arange(d)[None, :]).ravel()
+        cols = np.repeat(np.arange(N), d)
+        F = sp.csc_matrix((basis.forces.ravel(), (rows, cols)), shape=(k * d, N))
+        P = 2.0 * (F.T @ F)
+    return ConicProgram(q, A, b, cones, P=P)
+
+
+def separating_program(W, basis: ConeBasis) -> ConicProgram:
+    """A direction u, ‖u‖∞ ≤ 1, with Wᵢᵀu ∈ Kᵢ* for every cone, maximising Σ axis·Wᵀu.
+
+    Used to recover the "not closed" certificate when a backend gives no
+    usable duals. Its optimum is 0 exactly when no such u ≠ 0 exists.
+    """
+    d_w, N = W.shape
+    A = sp.vstack([-sp.csc_matrix(W.T), sp.identity(d_w), -sp.identity(d_w)], format="csc")
+    b = np.concatenate([np.zeros(N), np.ones(2 * d_w)])
+    q = -(W[:, basis.normal]).sum(axis=1)
+    return ConicProgram(q, A, b, cone_list(basis) + [NonNeg(2 * d_w)])
+
+
+__all__ = ["margin_program", "equilibrium_program", "separating_program", "cone_list", "solvers"]

@@ -1,0 +1,110 @@
+"""Frozen results of the analyses, with the conventions that made them."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from solvers import Solution
+
+from .certificates import Certificate
+
+
+@dataclass(frozen=True, repr=False)
+class ClosureResult:
+    """Answer of `force_closure` / `form_closure`.
+
+    Attributes
+    ----------
+    closed : bool
+        Force closure (first-order form closure for frictionless contacts).
+    margin : float
+        The program's value s*: the largest uniform weight every cone axis
+        carries in an internal force with unit total normal force. −inf when
+        no internal force with unit normal total exists. Closed ⇔
+        margin > tol and rank = d_w.
+    forces : (k, d) array or None
+        The internal contact forces of the certificate (closed), per contact.
+    torsion : (k,) array or None
+        Their torsional moments about the normals (soft contacts; else 0).
+    certificate : Certificate
+        Re-checked evidence: internal force, or an unresisted wrench.
+    solution : solvers.Solution or None
+        The solver's answer (None on the solver-free null-space path).
+    rank : int
+        Rank of the wrench matrix; d_w is needed.
+    wrench_dim : int
+    cone : 'exact' or int
+    center : array, scale : float
+        Torque reference c and scale ρ of the wrenches.
+    backend : str
+        The backend that answered, or "nullspace".
+    tol : float
+    """
+
+    closed: bool
+    margin: float
+    forces: np.ndarray | None
+    torsion: np.ndarray | None
+    certificate: Certificate
+    solution: Solution | None
+    rank: int
+    wrench_dim: int
+    cone: object
+    center: np.ndarray
+    scale: float
+    backend: str
+    tol: float
+
+    def __bool__(self):
+        return bool(self.closed)
+
+    def __repr__(self):
+        return (f"ClosureResult(closed={self.closed}, margin={self.margin:.4g}, "
+                f"rank={self.rank}/{self.wrench_dim}, cone={self.cone!r}, backend={self.backend!r})")
+
+
+@dataclass(frozen=True, repr=False)
+class EquilibriumResult:
+    """Answer of `equilibrium`.
+
+    Attributes
+    ----------
+    feasible : bool
+        Whether contact forces in the cones balance the external wrench.
+    forces : (k, d) array or None
+        Contact forces with Σ wrench(fᵢ) + w_ext = 0 (feasible).
+    torsion : (k,) array or None
+    max_normal : float
+        The largest normal force of `forces` (nan when infeasible).
+    objective : str
+        "feasible", "max_normal" or "sum_squares".
+    residual : float
+        ‖Σ wrench(fᵢ) + w_ext‖₂ recomputed in numpy.
+    certificate : Certificate or None
+        When infeasible: a unit u with Wᵢᵀu ∈ Kᵢ* and uᵀw_ext > 0, proving
+        that no forces in the cones balance w_ext.
+    solution : solvers.Solution
+    cone, center, scale, backend : conventions used
+    """
+
+    feasible: bool
+    forces: np.ndarray | None
+    torsion: np.ndarray | None
+    max_normal: float
+    objective: str
+    residual: float
+    certificate: Certificate | None
+    solution: Solution | None
+    cone: object
+    center: np.ndarray
+    scale: float
+    backend: str
+
+    def __bool__(self):
+        return bool(self.feasible)
+
+    def __repr__(self):
+        return (f"EquilibriumResult(feasible={self.feasible}, max_normal={self.max_normal:.4g}, "
+                f"objective={self.objective!r}, residual={self.residual:.2e}, backend={self.backend!r})")

@@ -1,0 +1,120 @@
+"""The grasp map: wrenches of contact forces about a reference point.
+
+The wrench of a force f at p is (f, (p − c) × f / ρ), with reference point c
+and torque scale ρ > 0; a pure moment τ (about the normal of a soft contact)
+contributes (0, τ n / ρ). Defaults (DESIGN.md): c is the object's centroid
+when a shape is given, else the mean of the contact points; ρ is the largest
+‖p_i − c‖ (1 when all contacts sit at c). Closure does not depend on c or ρ;
+metrics do, so results carry the c and ρ used.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from .cones import ConeBasis, check_cone, cone_basis
+from .contacts import FRICTIONLESS, SOFT, ContactSet
+
+
+class WrenchMatrix(NamedTuple):
+    """A matrix of wrench columns with the conventions that made it."""
+
+    matrix: np.ndarray
+    contact: np.ndarray
+    center: np.ndarray
+    scale: float
+
+
+def reference(contacts: ContactSet, center=None, scale=None):
+    """The torque reference point c and scale ρ (see the module docstring)."""
+    d = contacts.dim
+    if center is None:
+        c = contacts.points.mean(axis=0) if len(contacts) else np.zeros(d)
+    else:
+        c = np.asarray(center, dtype=float)
+        if c.shape != (d,) or not np.isfinite(c).all():
+            raise ValueError(f"center must be a finite point of shape ({d},), got {np.shape(center)}")
+    if scale is None:
+        r = np.linalg.norm(contacts.points - c, axis=1).max() if len(contacts) else 0.0
+        rho = float(r) if r > 1e-12 else 1.0
+    else:
+        rho = float(scale)
+        if not np.isfinite(rho) or rho <= 0:
+            raise ValueError(f"scale must be a finite number > 0, got {scale!r}")
+    return c, rho
+
+
+def wrenches(points, forces, center, scale, moments=None, axes=None):
+    """Columns (f, (p − c) × f / ρ [+ τ·axis / ρ]) for rows of points and forces.
+
+    Returns a (d_w, N) array: 3 rows in the plane, 6 in space.
+    """
+    r = points - center
+    if points.shape[1] == 2:
+        torque = (r[:, 0] * forces[:, 1] - r[:, 1] * forces[:, 0]) / scale
+        return np.vstack([forces.T, torque])
+    torque = np.cross(r, forces)
+    if moments is not None:
+        torque = torque + moments[:, None] * axes
+    return np.vstack([forces.T, torque.T / scale])
+
+
+def basis_wrenches(contacts: ContactSet, basis: ConeBasis, center, scale):
+    """The (d_w, N) wrench matrix of a cone basis's columns."""
+    owner = basis.owner
+    if contacts.dim == 2:
+        return wrenches(contacts.points[owner], basis.forces, center, scale)
+    return wrenches(contacts.points[owner], basis.forces, center, scale,
+                    basis.moments, contacts.normals[owner])
+
+
+def wrench_matrix(contacts: ContactSet, cone="exact", center=None, scale=None) -> WrenchMatrix:
+    """The grasp map (cone="exact") or the matrix of cone-edge wrenches (cone=m).
+
+    For cone="exact" the columns are the wrenches of the unit basis forces of
+    each contact: n for a frictionless contact, (n, u, v) for a hard one and
+    (n, u, v, moment about n) for a soft one, with (u, v) from
+    `ContactSet.tangent_frame` (in the plane: (n, t)). For cone=m they are
+    the wrenches of the inscribed edges n + μ (cos θ_j u + sin θ_j v), and of
+    (edge, ±γ) for soft contacts; in the plane always the two edges n ± μt.
+
+    Returns
+    -------
+    WrenchMatrix
+        ``matrix`` (d_w, N), ``contact`` (N,) owner of each column, and the
+        ``center`` and ``scale`` used.
+    """
+    if not isinstance(contacts, ContactSet):
+        raise ValueError(f"contacts must be a ContactSet, got {type(contacts).__name__}")
+    c, rho = reference(contacts, center, scale)
+    if check_cone(cone) != "exact":
+        basis = cone_basis(contacts, cone)
+        return WrenchMatrix(basis_wrenches(contacts, basis, c, rho), basis.owner, c, rho)
+    return WrenchMatrix(*_grasp_map(contacts, c, rho), c, rho)
+
+
+def _grasp_map(contacts, c, rho):
+    k, d = len(contacts), contacts.dim
+    sizes = np.where(contacts.model == FRICTIONLESS, 1, d + (contacts.model == SOFT))
+    start = (np.cumsum(sizes) - sizes).astype(int)
+    total = int(sizes.sum())
+    forces = np.zeros((total, d))
+    moments = np.zeros(total)
+    forces[start] = contacts.normals
+    frame = contacts.tangent_frame()
+    fr = np.flatnonzero(sizes > 1)
+    if d == 2:
+        forces[start[fr] + 1] = frame[fr]
+    else:
+        forces[start[fr] + 1] = frame[fr, 0]
+        forces[start[fr] + 2] = frame[fr, 1]
+        soft = np.flatnonzero(sizes == 4)
+        moments[start[soft] + 3] = 1.0
+    owner = np.repeat(np.arange(k), sizes)
+    if d == 2:
+        mat = wrenches(contacts.points[owner], forces, c, rho)
+    else:
+        mat = wrenches(contacts.points[owner], forces, c, rho, moments, contacts.normals[owner])
+    return mat, owner
