@@ -27,6 +27,16 @@ RANK_TOL = 1e-9
 CERT_TOL = 1e-6
 
 
+def _unresisted_tol(tol):
+    """Dual-cone violation allowed in a not-closed certificate.
+
+    A grasp with margin in (0, tol] is reported not closed; its best
+    direction violates the dual cones at the scale of the margin, hence
+    the allowance of 100·tol beside the solver-accuracy floor CERT_TOL.
+    """
+    return max(CERT_TOL, 100.0 * tol)
+
+
 class CertificateError(RuntimeError):
     """No backend produced an answer whose certificate passes the numpy check."""
 
@@ -116,6 +126,8 @@ def force_closure(contacts, cone="exact", solver=None, tol=1e-7, center=None, sc
         SVD / null space of W without a solver (backend "rank"/"nullspace").
     """
     tol = _check_tol(tol)
+    if solver is not None:
+        solvers.get_backend(solver)
     cone, basis, W, c, rho = _setup(contacts, cone, center, scale)
     d_w, N = W.shape
     rank, sigma_min, rank_tol = _rank(W)
@@ -160,15 +172,15 @@ def _interpret_margin(contacts, basis, W, sol, sigma_min, rank_tol, common, opti
     else:
         return None, f"solver status {sol.status}"
     u = sol.y[:d_w] if sol.y is not None else None
-    cert, why = check_unresisted(W, basis, u, sigma_min, CERT_TOL)
+    cert, why = check_unresisted(W, basis, u, sigma_min, _unresisted_tol(tol))
     if cert is None:
-        cert, why2 = _separating_direction(W, basis, sigma_min, sol.backend, options)
+        cert, why2 = _separating_direction(W, basis, sigma_min, sol.backend, options, tol)
         if cert is None:
             return None, f"margin {margin:.3g} but no unresisted wrench: {why}; {why2}"
     return ClosureResult(False, margin, None, None, cert, sol, backend=sol.backend, **common), ""
 
 
-def _separating_direction(W, basis, sigma_min, backend, options):
+def _separating_direction(W, basis, sigma_min, backend, options, tol):
     program = separating_program(W, basis)
     try:
         sol = solvers.solve(program, backend if program.kind in
@@ -177,7 +189,7 @@ def _separating_direction(W, basis, sigma_min, backend, options):
         return None, f"separating program failed: {exc}"
     if not sol.ok or sol.x is None:
         return None, f"separating program status {sol.status}"
-    return check_unresisted(W, basis, sol.x, sigma_min, CERT_TOL)
+    return check_unresisted(W, basis, sol.x, sigma_min, _unresisted_tol(tol))
 
 
 def _nullspace_closure(contacts, basis, W, sigma_min, rank_tol, common):
@@ -185,9 +197,10 @@ def _nullspace_closure(contacts, basis, W, sigma_min, rank_tol, common):
 
     Closed ⇔ v has one strict sign; then λ = v / Σv is the only internal
     force with unit normal total and the margin is min λ. Otherwise, with
-    λᵢ > 0 > λⱼ, z = |λⱼ| eᵢ + λᵢ eⱼ ≥ 0 is orthogonal to v, hence in the
-    range of Wᵀ, and u solving Wᵀu = z is an unresisted direction (z = eᵢ
-    when some λᵢ = 0).
+    i = argmin λ, j = argmax λ, z = λⱼ eᵢ − λᵢ eⱼ is orthogonal to v, hence in
+    the range of Wᵀ, and nonnegative when λᵢ ≤ 0: u solving Wᵀu = z is an
+    unresisted direction. When 0 < λᵢ ≤ tol (closed, but with a margin
+    below tol) z_j = −λᵢ is a violation at the tolerance's scale.
     """
     tol = common["tol"]
     v = np.linalg.svd(W)[2][-1]
@@ -201,17 +214,11 @@ def _nullspace_closure(contacts, basis, W, sigma_min, rank_tol, common):
         forces, torsion = contact_forces(contacts, basis, cert.weights)
         return ClosureResult(True, margin, forces, torsion, cert, None, backend="nullspace",
                              **common)
-    scale = np.abs(lam).max()
-    pos = np.flatnonzero(lam > 1e-9 * scale)
-    neg = np.flatnonzero(lam < -1e-9 * scale)
+    i, j = int(np.argmin(lam)), int(np.argmax(lam))
     z = np.zeros_like(lam)
-    if pos.size and neg.size:
-        i, j = pos[0], neg[0]
-        z[i], z[j] = -lam[j], lam[i]
-    else:
-        z[int(np.argmin(np.abs(lam)))] = 1.0
+    z[i], z[j] = lam[j], -lam[i]
     u = np.linalg.lstsq(W.T, z, rcond=None)[0]
-    cert, why = check_unresisted(W, basis, u, sigma_min, CERT_TOL)
+    cert, why = check_unresisted(W, basis, u, sigma_min, _unresisted_tol(tol))
     if cert is None:
         raise CertificateError(f"null-space unresisted direction fails its check: {why}")
     return ClosureResult(False, margin, None, None, cert, None, backend="nullspace", **common)
@@ -278,6 +285,18 @@ def equilibrium(contacts, wrench, cone="exact", objective="feasible", solver=Non
     raise CertificateError("no backend gave a checkable equilibrium answer: " + "; ".join(reasons))
 
 
+def _physical(cert, dim, rho):
+    """The certificate direction in the units of the user's load (torque not scaled).
+
+    A scaled wrench is D w with D = diag(1, 1/ρ) on the torque rows, so
+    ûᵀ(D w) = (D û)ᵀ w: the physical direction is D û, renormalised.
+    """
+    u = cert.wrench.copy()
+    u[dim:] /= rho
+    u /= np.linalg.norm(u)
+    return Certificate(cert.kind, None, u, cert.residual, cert.slack, cert.sigma_min)
+
+
 def _interpret_equilibrium(contacts, basis, W, w, sol, objective, conventions):
     cone, c, rho = conventions
     d_w, N = W.shape
@@ -298,6 +317,7 @@ def _interpret_equilibrium(contacts, basis, W, w, sol, objective, conventions):
         if norm > 0 and float(u @ w) / norm > 1e-9:
             cert, why = check_unresisted(W, basis, u, 0.0, CERT_TOL)
             if cert is not None:
+                cert = _physical(cert, contacts.dim, rho)
                 return EquilibriumResult(False, None, None, float("nan"), objective, float("nan"),
                                          cert, sol, cone, c, rho, sol.backend), ""
             return None, f"infeasible but the certificate fails: {why}"

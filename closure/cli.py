@@ -13,9 +13,13 @@ def _demo(args):
 
     rows = []
     for name, contacts, cone in catalog():
-        start = time.perf_counter()
         result = force_closure(contacts, cone=cone, solver=args.solver)
-        elapsed = time.perf_counter() - start
+        times = []
+        for _ in range(5):
+            start = time.perf_counter()
+            force_closure(contacts, cone=cone, solver=args.solver)
+            times.append(time.perf_counter() - start)
+        elapsed = sorted(times)[2]
         rows.append((name, f"{contacts.dim}D", str(len(contacts)), str(cone),
                      "yes" if result.closed else "no", f"{result.margin:.4g}", result.backend,
                      f"{elapsed * 1e3:.2f}"))
@@ -26,7 +30,7 @@ def _demo(args):
     print("-" * len(line))
     for r in rows:
         print("  ".join(c.ljust(w) for c, w in zip(r, widths)))
-    print("\nmargin: the force-closure program's value s*; nan where the wrench matrix is rank"
+    print("\nms: median of 5 calls after a first one. margin: the force-closure program's value s*; nan where the wrench matrix is rank"
           " deficient\n(decided by its SVD, solver 'rank'); 'nullspace': decided without a solver.")
     return 0
 

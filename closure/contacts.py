@@ -18,8 +18,18 @@ MODEL_NAMES = ("frictionless", "hard", "soft")
 _MODEL_CODES = {name: code for code, name in enumerate(MODEL_NAMES)}
 
 
+def _float_array(value, name):
+    try:
+        return np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a (k, 2) or (k, 3) array of numbers") from None
+
+
 def _per_contact(value, k, name):
-    arr = np.asarray(value, dtype=float)
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number or an array of {k} numbers") from None
     if arr.ndim == 0:
         arr = np.full(k, float(arr))
     if arr.shape != (k,):
@@ -75,8 +85,8 @@ class ContactSet:
     __slots__ = ("points", "normals", "friction", "torsion", "model")
 
     def __init__(self, points, normals, friction=0.0, model="auto", torsion=0.0):
-        points = np.array(points, dtype=float)
-        normals = np.array(normals, dtype=float)
+        points = _float_array(points, "points")
+        normals = _float_array(normals, "normals")
         if points.ndim == 1 and points.size in (2, 3):
             points = points[None, :]
         if normals.ndim == 1 and normals.size in (2, 3):

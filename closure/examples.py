@@ -49,16 +49,18 @@ def triangle_three():
 
 
 def cube_seven():
-    """Seven frictionless contacts on the cube [-1, 1]³ that close it.
+    """Seven frictionless contacts on the cube [-1, 1]³ that close it (margin 1/8).
 
-    Two per face pair along x and y, offset so that each pair makes torques
-    of both signs about z and about the other axis, and three on the z pair
-    (two on z = −1, one on z = +1), which completes the positive span of R⁶.
+    x pair: (−1, 0, −½) and (1, −½, −½); y pair: (½, −1, −½) and (0, 1, 0);
+    z: two on the bottom, (−½, −½, −1) and (½, 0, −1), one on the top at
+    its centre. The null vector of the 6 × 7 wrench matrix is all positive,
+    (weights 1/8 except the top contact's 1/4), so the seven normals
+    positively span R⁶.
     """
     points = [
-        [-1.0, 0.5, 0.5], [1.0, -0.5, -0.5],
-        [0.5, -1.0, -0.5], [-0.5, 1.0, 0.5],
-        [0.5, 0.5, -1.0], [-0.5, -0.5, -1.0], [0.0, 0.0, 1.0],
+        [-1.0, 0.0, -0.5], [1.0, -0.5, -0.5],
+        [0.5, -1.0, -0.5], [0.0, 1.0, 0.0],
+        [-0.5, -0.5, -1.0], [0.5, 0.0, -1.0], [0.0, 0.0, 1.0],
     ]
     normals = [
         [1.0, 0.0, 0.0], [-1.0, 0.0, 0.0],

@@ -29,7 +29,8 @@ class ClosureResult:
     torsion : (k,) array or None
         Their torsional moments about the normals (soft contacts; else 0).
     certificate : Certificate
-        Re-checked evidence: internal force, or an unresisted wrench.
+        Re-checked evidence: internal force, or an unresisted wrench u in the
+        scaled coordinates (f, τ/ρ) of `wrench_matrix` with this center and scale.
     solution : solvers.Solution or None
         The solver's answer (None on the solver-free null-space path).
     rank : int
@@ -84,7 +85,8 @@ class EquilibriumResult:
         ‖Σ wrench(fᵢ) + w_ext‖₂ recomputed in numpy.
     certificate : Certificate or None
         When infeasible: a unit u with Wᵢᵀu ∈ Kᵢ* and uᵀw_ext > 0, proving
-        that no forces in the cones balance w_ext.
+        that no forces in the cones balance w_ext. u is in the units of the
+        load as passed (force, torque about `center`), not the scaled ones.
     solution : solvers.Solution
     cone, center, scale, backend : conventions used
     """

@@ -33,14 +33,20 @@ def reference(contacts: ContactSet, center=None, scale=None):
     if center is None:
         c = contacts.points.mean(axis=0) if len(contacts) else np.zeros(d)
     else:
-        c = np.asarray(center, dtype=float)
+        try:
+            c = np.asarray(center, dtype=float)
+        except (TypeError, ValueError):
+            c = np.full(d + 1, np.nan)
         if c.shape != (d,) or not np.isfinite(c).all():
             raise ValueError(f"center must be a finite point of shape ({d},), got {np.shape(center)}")
     if scale is None:
         r = np.linalg.norm(contacts.points - c, axis=1).max() if len(contacts) else 0.0
         rho = float(r) if r > 1e-12 else 1.0
     else:
-        rho = float(scale)
+        try:
+            rho = float(scale)
+        except (TypeError, ValueError):
+            raise ValueError(f"scale must be a finite number > 0, got {scale!r}") from None
         if not np.isfinite(rho) or rho <= 0:
             raise ValueError(f"scale must be a finite number > 0, got {scale!r}")
     return c, rho

@@ -6,6 +6,8 @@ list and the upper triangle of P; duals come back in the common convention.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import clarabel
 import numpy as np
 import scipy.sparse as sp
@@ -44,18 +46,25 @@ def _settings(options):
     return settings
 
 
+@lru_cache(maxsize=256)
+def _zero_P(n):
+    return sp.csc_matrix((n, n))
+
+
+@lru_cache(maxsize=1024)
+def _cones(cones):
+    return [_CONE[type(c)](c.dim) for c in cones]
+
+
 def _inputs(program):
     P = program.P_triu
-    if P is None:
-        P = sp.csc_matrix((program.n, program.n))
-    cones = [_CONE[type(c)](c.dim) for c in program.cones]
-    return P, cones
+    return (_zero_P(program.n) if P is None else P), _cones(program.cones)
 
 
 def _solution(program, result, build_time, solve_time):
     status = _STATUS.get(result.status, Status.UNKNOWN)
-    x = finite_or_none(result.x, program.n)
-    y = finite_or_none(result.z, program.m)
+    x = _vector(result.x, program.n)
+    y = _vector(result.z, program.m)
     if status.is_unbounded:
         objective = -np.inf
     elif status.is_infeasible:
@@ -68,6 +77,13 @@ def _solution(program, result, build_time, solve_time):
         extras={"status": str(result.status), "solver_time": result.solve_time,
                 "r_prim": result.r_prim, "r_dual": result.r_dual},
     )
+
+
+def _vector(values, size):
+    arr = np.array(values, dtype=float)
+    if arr.shape != (size,) or not np.isfinite(arr.sum()):
+        return finite_or_none(arr, size)
+    return arr
 
 
 class ClarabelBackend(Backend):

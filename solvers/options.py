@@ -21,19 +21,22 @@ _TOL = {
     "proxqp": ("eps_abs", "eps_rel"),
     "daqp": ("primal_tol", "dual_tol"),
     "ecos": ("abstol", "reltol", "feastol"),
+    "scipy": ("primal_feasibility_tolerance", "dual_feasibility_tolerance"),
 }
 _TIME = {
     "clarabel": "time_limit", "highs": "time_limit", "osqp": "time_limit",
     "scs": "time_limit_secs", "piqp": None, "proxqp": None, "daqp": "time_limit",
+    "scipy": "time_limit", "scipy_milp": "time_limit",
 }
 _ITER = {
     "clarabel": "max_iter", "highs": "simplex_iteration_limit", "osqp": "max_iter",
     "scs": "max_iters", "piqp": "max_iter", "proxqp": "max_iter", "daqp": "iter_limit",
-    "ecos": "max_iters",
+    "ecos": "max_iters", "scipy": "maxiter", "scipy_milp": "node_limit",
 }
 _VERBOSE = {
     "clarabel": "verbose", "highs": "output_flag", "osqp": "verbose", "scs": "verbose",
     "piqp": "verbose", "proxqp": "verbose", "daqp": None, "ecos": "verbose",
+    "scipy": "disp", "scipy_milp": "disp",
 }
 
 

@@ -57,7 +57,10 @@ def get_backend(name):
         if not _installed(dependency):
             raise SolverError(f"backend {name!r} is not installed (pip install {dependency}); "
                               f"installed: {', '.join(available_backends())}")
-        backend = importlib.import_module(module).BACKEND
+        try:
+            backend = importlib.import_module(module).BACKEND
+        except ImportError as exc:
+            raise SolverError(f"backend {name!r} failed to import: {exc}") from exc
     elif family == "qpsolvers" and solver:
         from . import qpsolvers_
 

@@ -1,0 +1,525 @@
+"""Any QP solver qpsolvers sees, as backend ``qpsolvers:NAME``.
+
+The program's Zero rows become qpsolvers' ``A x = b``, its NonNeg rows
+``G x ≤ h`` (sparse matrices for qpsolvers' sparse solvers, dense for the
+others); SOC cones and integers are out of reach. qpsolvers' duals
+(Lagrangian ½xᵀPx + qᵀx + zᵀ(Gx − h) + yᵀ(Ax − b)) already are Clarabel's,
+so they are only scattered back onto the program's rows.
+
+Status: qpsolvers has only ``found``. The status is read from the solver's
+own output where qpsolvers keeps it (clarabel, osqp, piqp, proxqp, scs).
+quadprog, whose P is positive definite, fails only on inconsistent
+constraints: INFEASIBLE. daqp and highs leave nothing, so a failure is
+settled by two more solves (see `QpsolversBackend._settle`): INFEASIBLE,
+UNBOUNDED with a ray, ITERATION_LIMIT / TIME_LIMIT when the user set one,
+else UNKNOWN. OPTIMAL is checked against the KKT conditions at ten times the
+solver's tolerance, relative to the data, and downgraded to
+OPTIMAL_INACCURATE when that fails.
+
+Timing: ``solve_time`` is the wall time of ``qpsolvers.solve_problem``
+(qpsolvers' own conversions and the solver's setup and solve, which
+qpsolvers splits differently per solver: its split is in ``extras``),
+``build_time`` the rest.
+"""
+
+from __future__ import annotations
+
+import threading
+import warnings
+
+import numpy as np
+import scipy.sparse as sp
+
+from .backend import Backend, finite_or_none, objective_of, perf_counter
+from .errors import SolverError
+from .options import native_options
+from .program import ProgramClass, cone_violation
+from .solution import Solution, Status
+
+#: solvers whose qpsolvers interface requires P positive definite (by their
+#: qpsolvers documentation; only quadprog is installed and was tested)
+_NEEDS_PD = frozenset({"quadprog", "ecos", "pyqpmad", "nppro"})
+
+#: solvers that fail on LPs (P = 0) though they handle a singular P: ProxQP
+#: declared 13 of 20 small feasible random LPs infeasible (through cvxpy too)
+_NO_LP = frozenset({"proxqp"})
+
+#: solvers whose failures qpsolvers reports without any status
+_NO_STATUS = frozenset({"daqp", "highs"})
+
+#: solvers that print nothing through qpsolvers, whatever ``verbose``
+_NO_VERBOSE = frozenset({"daqp", "quadprog"})
+
+#: defaults that differ from the solver's own, each kept when the user sets it:
+#: OSQP's as in the direct backend (1e-3 and no polishing are far from the
+#: optimum); DAQP's proximal-point tolerance (its default leaves LP duals
+#: ~1e-6 off); ProxQP's gap check (without it ProxQP stopped 1e-3 from the
+#: optimum of a 3-variable QP)
+_DEFAULTS = {
+    "osqp": (("eps_abs", 1e-6), ("eps_rel", 1e-6), ("polishing", True)),
+    "daqp": (("eta_prox", 1e-12),),
+    "proxqp": (("check_duality_gap", True),),
+}
+
+#: the solver's default tolerance, used for the KKT check when no ``tol`` is given
+_DEFAULT_TOL = {"osqp": 1e-6, "scs": 1e-4, "proxqp": 1e-5, "daqp": 1e-6, "highs": 1e-7}
+
+_NATIVE_STATUS = {
+    "Solved": Status.OPTIMAL,
+    "AlmostSolved": Status.OPTIMAL_INACCURATE,
+    "PrimalInfeasible": Status.INFEASIBLE,
+    "AlmostPrimalInfeasible": Status.INFEASIBLE_INACCURATE,
+    "DualInfeasible": Status.UNBOUNDED,
+    "AlmostDualInfeasible": Status.UNBOUNDED_INACCURATE,
+    "MaxIterations": Status.ITERATION_LIMIT,
+    "MaxTime": Status.TIME_LIMIT,
+    "NumericalError": Status.NUMERICAL_ERROR,
+    "InsufficientProgress": Status.NUMERICAL_ERROR,
+    "CallbackTerminated": Status.INTERRUPTED,
+    "Unsolved": Status.UNKNOWN,
+    "OSQP_SOLVED": Status.OPTIMAL,
+    "OSQP_SOLVED_INACCURATE": Status.OPTIMAL_INACCURATE,
+    "OSQP_PRIMAL_INFEASIBLE": Status.INFEASIBLE,
+    "OSQP_PRIMAL_INFEASIBLE_INACCURATE": Status.INFEASIBLE_INACCURATE,
+    "OSQP_DUAL_INFEASIBLE": Status.UNBOUNDED,
+    "OSQP_DUAL_INFEASIBLE_INACCURATE": Status.UNBOUNDED_INACCURATE,
+    "OSQP_MAX_ITER_REACHED": Status.ITERATION_LIMIT,
+    "OSQP_TIME_LIMIT_REACHED": Status.TIME_LIMIT,
+    "OSQP_NON_CVX": Status.NUMERICAL_ERROR,
+    "OSQP_SIGINT": Status.INTERRUPTED,
+    "OSQP_UNSOLVED": Status.UNKNOWN,
+    "PIQP_SOLVED": Status.OPTIMAL,
+    "PIQP_PRIMAL_INFEASIBLE": Status.INFEASIBLE,
+    "PIQP_DUAL_INFEASIBLE": Status.UNBOUNDED,
+    "PIQP_MAX_ITER_REACHED": Status.ITERATION_LIMIT,
+    "PIQP_NUMERICS": Status.NUMERICAL_ERROR,
+    "PIQP_UNSOLVED": Status.UNKNOWN,
+    "PROXQP_SOLVED": Status.OPTIMAL,
+    "PROXQP_PRIMAL_INFEASIBLE": Status.INFEASIBLE,
+    "PROXQP_DUAL_INFEASIBLE": Status.UNBOUNDED,
+    "PROXQP_MAX_ITER_REACHED": Status.ITERATION_LIMIT,
+    "PROXQP_SOLVED_CLOSEST_PRIMAL_FEASIBLE": Status.INFEASIBLE_INACCURATE,
+    "PROXQP_NOT_RUN": Status.UNKNOWN,
+}
+_SCS_STATUS = {
+    1: Status.OPTIMAL, 2: Status.OPTIMAL_INACCURATE, -1: Status.UNBOUNDED,
+    -6: Status.UNBOUNDED_INACCURATE, -2: Status.INFEASIBLE, -7: Status.INFEASIBLE_INACCURATE,
+    -3: Status.NUMERICAL_ERROR, -4: Status.NUMERICAL_ERROR, -5: Status.INTERRUPTED,
+    0: Status.UNKNOWN,
+}
+
+
+def _Problem(*args):
+    from qpsolvers import Problem
+
+    return Problem(*args)
+
+
+def _solve_problem(problem, **kwargs):
+    from qpsolvers import solve_problem
+
+    return solve_problem(problem, **kwargs)
+
+
+_SETTING_NAMES = {}
+_HIGHS_LOCK = threading.Lock()
+
+
+def _check_settings(backend, settings):
+    """Raise SolverError for settings qpsolvers would drop silently (piqp, highs)."""
+    if not settings:
+        return
+    solver = backend.solver
+    if solver == "piqp":
+        names = _SETTING_NAMES.get(solver)
+        if names is None:
+            import piqp
+
+            names = {a for a in dir(piqp.SparseSolver().settings) if not a.startswith("_")}
+            names = _SETTING_NAMES.setdefault(solver, frozenset(names | {"backend"}))
+        unknown = sorted(set(settings) - names)
+        if unknown:
+            raise SolverError(f"unknown PIQP setting(s) {', '.join(map(repr, unknown))}",
+                              backend.name)
+    elif solver == "highs":
+        import highspy
+
+        with _HIGHS_LOCK:
+            checker = _SETTING_NAMES.get(solver)
+            if checker is None:
+                checker = _SETTING_NAMES.setdefault(solver, highspy.Highs())
+            try:
+                for key, value in settings.items():
+                    checker.setOptionValue("output_flag", False)
+                    try:
+                        status = checker.setOptionValue(key, value)
+                    except Exception as exc:
+                        raise SolverError(f"HiGHS rejects option {key}={value!r}: {exc}",
+                                          backend.name) from exc
+                    if status != highspy.HighsStatus.kOk:
+                        raise SolverError(f"HiGHS rejects option {key}={value!r} (unknown "
+                                          "name or invalid value)", backend.name)
+            finally:
+                checker.resetOptions()
+
+
+def installed():
+    """The solvers qpsolvers can call, lower case."""
+    import qpsolvers
+
+    return list(qpsolvers.available_solvers)
+
+
+def make(name):
+    """The backend ``qpsolvers:NAME``; SolverError when qpsolvers lacks it."""
+    key = str(name).lower()
+    have = installed()
+    if key not in have:
+        raise SolverError(f"qpsolvers has no solver {name!r}; installed: "
+                          f"{', '.join(f'qpsolvers:{s}' for s in have) or 'none'}")
+    return QpsolversBackend(key)
+
+
+def _native_status(solver, extras):
+    if solver == "scs":
+        status = _SCS_STATUS.get(extras.get("status_val"))
+        text = str(extras.get("status", ""))
+        if status is not None and "inaccurate" in text:
+            if "max_iters" in text:
+                return Status.ITERATION_LIMIT
+            if "time_limit" in text:
+                return Status.TIME_LIMIT
+        return status
+    if solver == "clarabel":
+        raw = extras.get("status")
+    elif solver == "osqp":
+        info = extras.get("info")
+        if info is None:
+            return None
+        import osqp
+
+        try:
+            raw = osqp.SolverStatus(int(info.status_val)).name
+        except ValueError:
+            return Status.UNKNOWN
+    elif solver in ("piqp", "proxqp"):
+        info = extras.get("info")
+        raw = getattr(getattr(info, "status", None), "name", None)
+    else:
+        return None
+    if raw is None:
+        return None
+    name = str(raw).rpartition(".")[2]
+    if name == "PIQP_INVALID_SETTINGS":
+        raise SolverError("PIQP rejected its settings (PIQP_INVALID_SETTINGS)", "qpsolvers:piqp")
+    return _NATIVE_STATUS.get(name, Status.UNKNOWN)
+
+
+def _kkt_ok(program, layout, x, y, eps):
+    """Whether (x, y) meets the KKT conditions to `eps`, relative to the data's size."""
+    q, P, abs_ = program.q, program.P, np.abs
+    r = q.copy()
+    pobj = float(q @ x)
+    if P is not None:
+        Px = P @ x
+        r += Px
+        pobj += float(x @ Px)
+    dual_scale = max(abs_(q).max(), abs_(r).max())
+    by = 0.0
+    if program.m:
+        b = program.b
+        d = layout.A @ x
+        primal_scale = max(abs_(d).max(), abs_(b).max())
+        d -= b
+        if layout.n_ineq != program.m:
+            d = np.where(layout.ineq, d, abs_(d))
+        if d.max() > eps * (1.0 + primal_scale):
+            return False
+        if layout.n_ineq and (y if layout.n_ineq == program.m else y[layout.ineq]).min() < \
+                -eps * (1.0 + abs_(y).max()):
+            return False
+        r += layout.At @ y
+        by = float(b @ y)
+    if abs_(r).max() > eps * (1.0 + dual_scale):
+        return False
+    return abs(pobj + by) <= eps * (1.0 + abs(pobj) + abs(by))
+
+
+def farkas_certificate(program, y, eps=1e-5):
+    """`y` when it certifies infeasibility (Aᵀy ≈ 0, bᵀy < 0, y ∈ K*), else None."""
+    if y is None:
+        return None
+    size = np.max(np.abs(y), initial=0.0)
+    by = float(program.b @ y)
+    if size == 0.0 or by >= 0.0:
+        return None
+    if cone_violation(y, program.cones, zero_is_free=True) > eps * size:
+        return None
+    if np.max(np.abs(program.A.T @ y), initial=0.0) > eps * max(size, -by):
+        return None
+    return y
+
+
+def unbounded_ray(program, x, eps=1e-5):
+    """`x` when it is a ray of unboundedness (−Ax ∈ K, Px ≈ 0, qᵀx < 0), else None."""
+    if x is None:
+        return None
+    size = np.max(np.abs(x), initial=0.0)
+    qx = float(program.q @ x)
+    if size == 0.0 or qx >= 0.0:
+        return None
+    tol = eps * max(size, -qx)
+    if cone_violation(-(program.A @ x), program.cones) > tol:
+        return None
+    if program.P is not None and np.max(np.abs(program.P @ x), initial=0.0) > tol:
+        return None
+    return x
+
+
+class QpsolversBackend(Backend):
+    """One qpsolvers solver: LP and QP, or QP only when it needs P definite or fails on LPs."""
+
+    def __init__(self, solver):
+        import qpsolvers
+
+        self.solver = solver
+        self.name = f"qpsolvers:{solver}"
+        self.needs_pd = solver in _NEEDS_PD
+        self.sparse = solver in qpsolvers.sparse_solvers
+        self.classes = frozenset({ProgramClass.QP} if self.needs_pd or solver in _NO_LP
+                                 else {ProgramClass.LP, ProgramClass.QP})
+        self._tol = _DEFAULT_TOL.get(solver, 1e-8)
+        self._cached = None
+
+    def _layout(self, program):
+        cached = self._cached
+        if (cached is not None and cached.A_src is program.A and cached.cones is program.cones
+                and cached.P_src is program.P):
+            return cached
+        layout = _Layout(self, program)
+        self._cached = layout
+        return layout
+
+    def _settings(self, options):
+        tol = options.get("tol")
+        verbose = bool(options.pop("verbose", False) or False)
+        if verbose and self.solver in _NO_VERBOSE:
+            raise ValueError(f"option 'verbose' has no equivalent for solver {self.solver!r} "
+                             "(it prints nothing through qpsolvers)")
+        settings = native_options(self.solver, options)
+        for key, value in _DEFAULTS.get(self.solver, ()):
+            settings.setdefault(key, value)
+        if self.solver == "proxqp" and tol:
+            settings.setdefault("eps_duality_gap_abs", float(tol))
+            settings.setdefault("eps_duality_gap_rel", float(tol))
+        _check_settings(self, settings)
+        return tol, verbose, settings
+
+    def _call(self, problem, verbose, settings):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            try:
+                result = _solve_problem(problem, solver=self.solver, verbose=verbose, **settings)
+            except Exception as exc:
+                raise SolverError(f"{self.solver} failed through qpsolvers: {exc}",
+                                  self.name) from exc
+        return result, caught
+
+    def solve(self, program, options):
+        t0 = perf_counter()
+        if program.kind not in self.classes:
+            self.check_class(program)
+        options = dict(options)
+        tol, verbose, settings = self._settings(options)
+        layout = self._layout(program)
+        problem = layout.problem(program)
+        t1 = perf_counter()
+        result, caught = self._call(problem, verbose, settings)
+        t2 = perf_counter()
+        sol = self._solution(program, result, layout, tol, caught)
+        if self.solver in _NO_STATUS and (sol.status is Status.UNKNOWN or (
+                sol.status is Status.OPTIMAL_INACCURATE and result.found)):
+            t3 = perf_counter()
+            settled = self._settle(program, layout, sol, options)
+            if sol.status is Status.UNKNOWN or settled.status is Status.UNBOUNDED:
+                sol = settled
+            t2 += perf_counter() - t3
+        object.__setattr__(sol, "solve_time", t2 - t1)
+        object.__setattr__(sol, "build_time", (perf_counter() - t0) - (t2 - t1))
+        return sol
+
+    def _settle(self, program, layout, sol, options):
+        """The status of a failed solve by a solver that reports none (daqp, highs).
+
+        Also run when such a solver calls a program optimal that fails the KKT
+        check: HiGHS's QP solver calls unbounded QPs optimal at |x| ~ 1e7.
+
+        A zero-cost solve decides feasibility (failure: INFEASIBLE); a feasible
+        program is UNBOUNDED when min qᵀd over the recession directions
+        (Gd ≤ 0, A_eq d = 0, Pd = 0, |d| ≤ 1) is negative, d being the ray.
+        Otherwise the first failure was the user's limit, or stays UNKNOWN.
+        """
+        n = program.n
+        zero_P = sp.csc_matrix((n, n)) if self.sparse else np.zeros((n, n))
+        defaults = dict(_DEFAULTS.get(self.solver, ()))
+        feasible = layout.problem(program)
+        feasible.P, feasible.q = zero_P, np.zeros(n)
+        found, _ = self._call(feasible, False, defaults)
+        extras = dict(sol.extras, first_found=sol.extras.get("found"))
+        if not found.found:
+            return Solution(status=Status.INFEASIBLE, x=None, y=None, objective=np.inf,
+                            backend=self.name, iterations=sol.iterations,
+                            extras=dict(extras, settled="the zero-cost program is infeasible"))
+        G = layout.G
+        A_eq = layout.A_eq
+        if program.P is not None:
+            P = layout.P
+            if self.sparse:
+                A_eq = P if A_eq is None else sp.vstack([A_eq, P], format="csc")
+            else:
+                A_eq = P if A_eq is None else np.vstack([A_eq, P])
+        ray_problem = _Problem(zero_P, program.q, G, None if G is None else np.zeros(G.shape[0]),
+                               A_eq, None if A_eq is None else np.zeros(A_eq.shape[0]),
+                               -np.ones(n), np.ones(n))
+        ray, _ = self._call(ray_problem, False, defaults)
+        d = finite_or_none(ray.x, n) if ray.found else None
+        d = unbounded_ray(program, d) if d is not None and program.q @ d < -1e-9 else None
+        if d is not None:
+            return Solution(status=Status.UNBOUNDED, x=d, y=None, objective=-np.inf,
+                            backend=self.name, iterations=sol.iterations,
+                            extras=dict(extras, settled="feasible, with a ray of descent"))
+        status = (Status.ITERATION_LIMIT if options.get("max_iter") is not None
+                  else Status.TIME_LIMIT if options.get("time_limit") is not None
+                  else Status.UNKNOWN)
+        return Solution(status=status, x=None, y=None, objective=float("nan"),
+                        backend=self.name, iterations=sol.iterations,
+                        extras=dict(extras, settled="feasible and bounded"))
+
+    def _duals(self, program, result, layout, cert=False):
+        extras = result.extras or {}
+        if cert and self.solver == "osqp":
+            stacked = extras.get("prim_inf_cert")
+            if stacked is None:
+                return None
+            stacked = np.asarray(stacked, dtype=float)
+            z, y = stacked[:layout.n_ineq], stacked[layout.n_ineq:]
+        else:
+            z, y = result.z, result.y
+        m, n_ineq, ineq = program.m, layout.n_ineq, layout.ineq
+        if m == 0:
+            return np.zeros(0)
+        if n_ineq == m:
+            return finite_or_none(z, m)
+        if n_ineq == 0:
+            return finite_or_none(y, m)
+        z = finite_or_none(z, n_ineq)
+        y = finite_or_none(y, m - n_ineq)
+        if z is None or y is None:
+            return None
+        out = np.empty(m)
+        out[ineq] = z
+        out[~ineq] = y
+        return out
+
+    def _solution(self, program, result, layout, tol, caught):
+        extras = result.extras or {}
+        found = bool(result.found)
+        status = _native_status(self.solver, extras)
+        if status is None:
+            if found:
+                status = Status.OPTIMAL
+            elif self.solver == "quadprog":
+                crashed = any("quadprog raised" in str(w.message) for w in caught)
+                status = Status.NUMERICAL_ERROR if crashed else Status.INFEASIBLE
+            else:
+                status = Status.UNKNOWN
+        x = y = None
+        if status.is_infeasible:
+            y = farkas_certificate(program, self._duals(program, result, layout, cert=True))
+            objective = np.inf
+        elif status.is_unbounded:
+            raw = extras.get("dual_inf_cert") if self.solver == "osqp" else result.x
+            x = unbounded_ray(program, finite_or_none(raw, program.n))
+            objective = -np.inf
+        elif status is not Status.UNKNOWN or found:
+            x = finite_or_none(result.x, program.n)
+            if x is not None:
+                y = self._duals(program, result, layout)
+            if status is Status.OPTIMAL and (
+                    x is None or y is None
+                    or not _kkt_ok(program, layout, x, y, 10.0 * (tol if tol else self._tol))):
+                status = Status.OPTIMAL_INACCURATE
+            objective = objective_of(program, x)
+        else:
+            objective = float("nan")
+        out = {"found": result.found, "qpsolvers_build_time": result.build_time,
+               "qpsolvers_solve_time": result.solve_time}
+        if "status" in extras or "info" in extras:
+            out["status"] = str(extras.get("status", getattr(extras.get("info"), "status", "")))
+        if caught:
+            out["warnings"] = [str(w.message) for w in caught]
+        return Solution(status=status, x=x, y=y, objective=objective, backend=self.name,
+                        iterations=_iterations(extras), extras=out)
+
+
+class _Layout:
+    """A program's matrices in the solver's format, kept while A, P and the cones stay."""
+
+    __slots__ = ("A_src", "P_src", "cones", "ineq", "eq", "n_ineq", "A", "At", "G", "A_eq", "P")
+
+    def __init__(self, backend, program):
+        self.A_src, self.P_src, self.cones = program.A, program.P, program.cones
+        self.ineq = program.row_kind == 1
+        self.eq = ~self.ineq
+        self.n_ineq = int(np.count_nonzero(self.ineq))
+        n, P = program.n, program.P
+        if backend.sparse:
+            self.A = program.A
+            self.At = program.A.T.tocsr()
+            self.P = sp.csc_matrix((n, n)) if P is None else P
+        else:
+            self.A = program.A.toarray()
+            self.At = self.A.T
+            self.P = np.zeros((n, n)) if P is None else P.toarray()
+            if backend.needs_pd:
+                try:
+                    np.linalg.cholesky(self.P)
+                except np.linalg.LinAlgError:
+                    raise SolverError(
+                        f"{backend.name} needs P positive definite, and this P is not "
+                        "(its Cholesky factorisation fails); use a solver that accepts "
+                        "a semidefinite P, e.g. qpsolvers:daqp, qpsolvers:piqp or clarabel",
+                        backend.name) from None
+        self.G = self.A_eq = None
+        if program.m == 0:
+            pass
+        elif self.n_ineq == program.m:
+            self.G = self.A
+        elif self.n_ineq == 0:
+            self.A_eq = self.A
+        else:
+            self.G, self.A_eq = self.A[self.ineq], self.A[self.eq]
+
+    def problem(self, program):
+        b = program.b
+        h = b_eq = None
+        if self.G is not None:
+            h = b if self.A_eq is None else b[self.ineq]
+        if self.A_eq is not None:
+            b_eq = b if self.G is None else b[self.eq]
+        return _Problem(self.P, program.q, self.G, h, self.A_eq, b_eq)
+
+
+def _iterations(extras):
+    info = extras.get("info")
+    for source, key in ((info, "iter"), (info, "iterations"), (extras, "iter"),
+                        (extras, "iterations")):
+        if source is None:
+            continue
+        value = source.get(key) if isinstance(source, dict) else getattr(source, key, None)
+        if value is not None:
+            try:
+                return int(np.ravel(value)[0])
+            except (TypeError, ValueError, IndexError):
+                return None
+    return None
