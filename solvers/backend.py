@@ -71,6 +71,30 @@ class PreparedSolver:
         return f"<prepared {self.program!r} on {self.backend.name} (reuses={self.reuses})>"
 
 
+def recession_program(program: ConicProgram) -> ConicProgram:
+    """min qᵀd over the recession directions: −A d ∈ K, P d = 0, ‖d‖∞ ≤ 1.
+
+    A feasible convex program is unbounded below exactly when this LP (or
+    SOCP) has a negative optimum; its solution d is then a ray.
+    """
+    import scipy.sparse as sp
+
+    from .program import NonNeg, Zero
+
+    n = program.n
+    blocks, cones = [program.A], list(program.cones)
+    if program.P is not None:
+        blocks.append(program.P)
+        cones.append(Zero(n))
+    eye = sp.identity(n, format="csc")
+    blocks += [eye, -eye]
+    cones.append(NonNeg(2 * n))
+    A = sp.vstack(blocks, format="csc")
+    b = np.zeros(A.shape[0])
+    b[-2 * n:] = 1.0
+    return ConicProgram(program.q, A, b, cones)
+
+
 def objective_of(program: ConicProgram, x):
     """½ xᵀ P x + qᵀ x, or nan when x is None."""
     if x is None:
@@ -91,5 +115,5 @@ def finite_or_none(v, size):
     return arr
 
 
-__all__ = ["Backend", "PreparedSolver", "objective_of", "finite_or_none",
+__all__ = ["Backend", "PreparedSolver", "objective_of", "recession_program", "finite_or_none",
            "Solution", "Status", "SolverError", "ProgramClass", "perf_counter"]

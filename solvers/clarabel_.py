@@ -42,7 +42,11 @@ def _settings(options):
     for key, value in native_options("clarabel", options).items():
         if not hasattr(settings, key):
             raise SolverError(f"unknown Clarabel setting {key!r}", "clarabel")
-        setattr(settings, key, value)
+        try:
+            setattr(settings, key, value)
+        except (TypeError, ValueError, OverflowError) as exc:
+            raise SolverError(f"bad value for Clarabel setting {key}={value!r}: {exc}",
+                              "clarabel") from exc
     return settings
 
 

@@ -137,6 +137,13 @@ def installed():
 
 def make(name=None):
     """The backend ``cvxpy`` (name None) or ``cvxpy:NAME`` (any case)."""
+    if name is None or str(name).upper() == "HIGHS":
+        import importlib.util
+
+        if importlib.util.find_spec("highspy") is not None:
+            from .highs_ import silence_banner
+
+            silence_banner()
     if name is None:
         return CvxpyBackend(None)
     have = installed()
@@ -273,6 +280,14 @@ class CvxpyBackend(Backend):
         t1 = perf_counter()
         failure = self._run(problem, solver, verbose, kwargs)
         t2 = perf_counter()
+        own = {k for k in options if k not in COMMON}
+        limit = (Status.ITERATION_LIMIT if "max_iter" in common
+                 else Status.TIME_LIMIT if "time_limit" in common else None)
+        if failure is not None and limit is not None and not own:
+            # cvxpy's interfaces (SCIPY among them) call a stop at the user's limit a failure
+            return Solution(status=limit, x=None, y=None, objective=float("nan"),
+                            backend=self.name, build_time=t1 - t0, solve_time=t2 - t1,
+                            extras={"failure": failure, "solver": solver})
         if failure is not None and native:
             raise SolverError(f"{failure} (with the settings "
                               f"{ {k: v for k, v in options.items() if k not in COMMON} })",

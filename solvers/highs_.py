@@ -44,7 +44,7 @@ import threading
 import highspy
 import numpy as np
 
-from .backend import Backend, PreparedSolver, perf_counter
+from .backend import Backend, PreparedSolver, perf_counter, recession_program
 from .errors import SolverError
 from .options import native_options
 from .program import ProgramClass, cone_violation
@@ -70,11 +70,26 @@ def _quiet(make):
         os.close(saved)
 
 
+_banner_done = False
+
+
+def silence_banner():
+    """Let highspy print its once-per-process banner into /dev/null now.
+
+    The `highspy.Highs` wrapper prints it on its first construction; the
+    qpsolvers and cvxpy paths build such wrappers, so they call this first.
+    """
+    global _banner_done
+    if not _banner_done:
+        _banner_done = True
+        _quiet(highspy.Highs)
+
+
 try:
     from highspy._core import _Highs as _HighsClass
 except ImportError:  # a highspy without the private base: silence its first banner
     _HighsClass = highspy.Highs
-    _quiet(highspy.Highs)
+    silence_banner()
 
 _INF = highspy.kHighsInf
 _M = highspy.HighsModelStatus
@@ -388,7 +403,32 @@ class HighsBackend(Backend):
         raw = _Raw(h, program, _run(h), native)
         t2 = perf_counter()
         sol = _solution(program, raw)
+        if program.P is not None and sol.status is Status.OPTIMAL:
+            t3 = perf_counter()
+            sol = self._check_qp(program, sol, options)
+            t2 += perf_counter() - t3
         return _with_times(sol, (t1 - t0) + (perf_counter() - t2), t2 - t1)
+
+    def _check_qp(self, program, sol, options):
+        """Re-examine a QP that HiGHS calls optimal but fails KKT.
+
+        HiGHS's QP solver reports unbounded QPs as optimal at |x| ~ 1e7; the
+        recession LP (`recession_program`) tells UNBOUNDED (with its ray)
+        from merely inaccurate.
+        """
+        res = program.residuals(sol.x, sol.y) if sol.y is not None else {"dual": np.inf}
+        scale = 1.0 + float(np.abs(program.q).max(initial=0.0))
+        if res["dual"] <= 1e-5 * scale:
+            return sol
+        ray = self.solve(recession_program(program), {k: v for k, v in options.items()
+                                                      if k != "max_iter"})
+        if ray.ok and ray.objective < -1e-9:
+            return Solution(status=Status.UNBOUNDED, x=ray.x, y=None, objective=-np.inf,
+                            backend="highs", iterations=sol.iterations,
+                            extras=dict(sol.extras, settled="KKT failed; recession LP has a ray"))
+        return Solution(status=Status.OPTIMAL_INACCURATE, x=sol.x, y=sol.y,
+                        objective=sol.objective, backend="highs", iterations=sol.iterations,
+                        extras=dict(sol.extras, settled="KKT failed; no ray"))
 
     def prepare(self, program, options):
         return HighsPrepared(self, program, options)

@@ -177,6 +177,10 @@ def make(name):
     if key not in have:
         raise SolverError(f"qpsolvers has no solver {name!r}; installed: "
                           f"{', '.join(f'qpsolvers:{s}' for s in have) or 'none'}")
+    if key == "highs":
+        from .highs_ import silence_banner
+
+        silence_banner()
     return QpsolversBackend(key)
 
 

@@ -29,9 +29,11 @@ Conventions of this backend:
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import scipy.sparse as sp
-from scipy.optimize import Bounds, LinearConstraint, linprog, milp
+from scipy.optimize import Bounds, LinearConstraint, OptimizeWarning, linprog, milp
 
 from .backend import Backend, perf_counter
 from .errors import SolverError
@@ -112,10 +114,17 @@ def _empty(program):
 
 
 def _call(fn, *args, **kwargs):
-    try:
-        return fn(*args, **kwargs)
-    except (ValueError, TypeError, RuntimeError, OverflowError) as exc:
-        raise SolverError(f"SciPy's HiGHS failed: {exc}", "scipy") from exc
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", OptimizeWarning)
+        try:
+            result = fn(*args, **kwargs)
+        except (ValueError, TypeError, RuntimeError, OverflowError) as exc:
+            raise SolverError(f"SciPy's HiGHS failed: {exc}", "scipy") from exc
+    for w in caught:
+        if "Unrecognized options" in str(w.message) or "Unknown" in str(w.message):
+            raise SolverError(f"SciPy does not know the option(s): {w.message}", "scipy")
+        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return result
 
 
 def _objective(status, x, fun):

@@ -64,13 +64,6 @@ def case(name, q, A, b, cones, status=Status.OPTIMAL, objective=None, x=None, y=
 # Independent helpers (no code of `solvers` beyond the container)
 # ---------------------------------------------------------------------------
 
-def _row_kinds(cones):
-    out = []
-    for c in cones:
-        out.extend([type(c).__name__] * c.dim)
-    return out
-
-
 def feasible(A, b, cones, x, tol=1e-9):
     """Whether b − A x lies in the product of `cones` (own check, for enumeration)."""
     s = np.asarray(b, float) - np.asarray(A, float) @ np.asarray(x, float)
@@ -772,8 +765,8 @@ CASES = [
     LP_TWO, LP_DEGENERATE, LP_FACE, LP_SIMPLEX, LP_SIMPLEX_NONNEG_FIRST, LP_FREE,
     LP_FREE_INTERLEAVED, LP_REPEATED, LP_INFEASIBLE, LP_INFEASIBLE_EQ, LP_INFEASIBLE_EQ_LAST,
     LP_UNBOUNDED,
-    QP_BOX, QP_SIMPLEX, QP_SIMPLEX_NONNEG_FIRST, QP_EQUALITY, QP_SINGULAR, QP_UNCONSTRAINED, QP_INFEASIBLE,
-    QP_UNBOUNDED,
+    QP_BOX, QP_SIMPLEX, QP_SIMPLEX_NONNEG_FIRST, QP_EQUALITY, QP_SINGULAR, QP_UNCONSTRAINED,
+    QP_INFEASIBLE, QP_UNBOUNDED,
     SOCP_HALFPLANE, SOCP_HALFPLANE_SOC_FIRST, SOCP_BALL, SOCP_BOX, SOCP_ZERO_LAST,
     SOCP_TWO_BLOCKS, SOCP_INFEASIBLE, SOCP_UNBOUNDED,
     QPSOC_BALL, QPSOC_INTERIOR, QPSOC_INFEASIBLE,

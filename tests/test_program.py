@@ -88,7 +88,8 @@ def test_asymmetric_P():
 
 
 @pytest.mark.parametrize("integer,match", [
-    (np.array([True, False, True]), r"^integer must be a boolean mask of length 2, got shape \(3,\)"),
+    (np.array([True, False, True]),
+     r"^integer must be a boolean mask of length 2, got shape \(3,\)"),
     (np.array([[True, False]]), r"^integer must be a boolean mask of length 2"),
     ([0.0, 1.0], r"^integer must be a boolean mask or an array of column indices"),
     ([[0, 1]], r"^integer must be a boolean mask or an array of column indices"),

@@ -49,7 +49,8 @@ def _first_installed(kind):
 def test_default_backend(kind):
     expected = _first_installed(kind)
     if expected is None:
-        with pytest.raises(SolverError, match=rf"no installed backend solves {re.escape(str(kind))} programs"):
+        pattern = rf"no installed backend solves {re.escape(str(kind))} programs"
+        with pytest.raises(SolverError, match=pattern):
             solvers.default_backend(kind)
     else:
         assert solvers.default_backend(kind) == expected
@@ -99,14 +100,15 @@ def _incapable():
 @pytest.mark.parametrize("name,c", _incapable())
 def test_backend_refuses_class_it_cannot_solve(name, c):
     able = solvers.backends_for(c.kind)
-    with pytest.raises(SolverError, match=rf"cannot solve {re.escape(str(c.kind))} programs") as info:
+    refusal = rf"cannot solve {re.escape(str(c.kind))} programs"
+    with pytest.raises(SolverError, match=refusal) as info:
         solvers.solve(c.program, name)
     message = str(info.value)
     for other in able:
         assert other in message, f"{other!r} can solve {c.kind} but is not named in {message!r}"
     if not able:
         assert "none installed" in message
-    with pytest.raises(SolverError, match=rf"cannot solve {re.escape(str(c.kind))} programs"):
+    with pytest.raises(SolverError, match=refusal):
         solvers.prepare(c.program, name)
 
 
