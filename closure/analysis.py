@@ -27,16 +27,6 @@ RANK_TOL = 1e-9
 CERT_TOL = 1e-6
 
 
-def _unresisted_tol(tol):
-    """Dual-cone violation allowed in a not-closed certificate.
-
-    A grasp with margin in (0, tol] is reported not closed; its best
-    direction violates the dual cones at the scale of the margin, hence
-    the allowance of 100·tol beside the solver-accuracy floor CERT_TOL.
-    """
-    return max(CERT_TOL, 100.0 * tol)
-
-
 class CertificateError(RuntimeError):
     """No backend produced an answer whose certificate passes the numpy check."""
 
@@ -172,12 +162,29 @@ def _interpret_margin(contacts, basis, W, sol, sigma_min, rank_tol, common, opti
     else:
         return None, f"solver status {sol.status}"
     u = sol.y[:d_w] if sol.y is not None else None
-    cert, why = check_unresisted(W, basis, u, sigma_min, _unresisted_tol(tol))
+    cert, why = check_unresisted(W, basis, u, sigma_min, CERT_TOL)
+    if cert is None and margin > 0:
+        cert, why2 = _below_tol(W, basis, sol.x[:N], sigma_min, rank_tol)
+        why = f"{why}; {why2}"
     if cert is None:
         cert, why2 = _separating_direction(W, basis, sigma_min, sol.backend, options, tol)
         if cert is None:
             return None, f"margin {margin:.3g} but no unresisted wrench: {why}; {why2}"
     return ClosureResult(False, margin, None, None, cert, sol, backend=sol.backend, **common), ""
+
+
+def _below_tol(W, basis, weights, sigma_min, rank_tol):
+    """The certificate of a margin in (0, tol]: not closed by the tolerance's choice.
+
+    A grasp whose margin is positive but at most tol has no unresisted
+    wrench; its evidence is the internal force itself, checked as for a
+    closed grasp, under the kind "margin_below_tol".
+    """
+    cert, why = check_internal_force(W, basis, weights, sigma_min, rank_tol)
+    if cert is None:
+        return None, why
+    return Certificate("margin_below_tol", cert.weights, None, cert.residual, cert.slack,
+                       cert.sigma_min), ""
 
 
 def _separating_direction(W, basis, sigma_min, backend, options, tol):
@@ -189,7 +196,7 @@ def _separating_direction(W, basis, sigma_min, backend, options, tol):
         return None, f"separating program failed: {exc}"
     if not sol.ok or sol.x is None:
         return None, f"separating program status {sol.status}"
-    return check_unresisted(W, basis, sol.x, sigma_min, _unresisted_tol(tol))
+    return check_unresisted(W, basis, sol.x, sigma_min, CERT_TOL)
 
 
 def _nullspace_closure(contacts, basis, W, sigma_min, rank_tol, common):
@@ -199,8 +206,9 @@ def _nullspace_closure(contacts, basis, W, sigma_min, rank_tol, common):
     force with unit normal total and the margin is min λ. Otherwise, with
     i = argmin λ, j = argmax λ, z = λⱼ eᵢ − λᵢ eⱼ is orthogonal to v, hence in
     the range of Wᵀ, and nonnegative when λᵢ ≤ 0: u solving Wᵀu = z is an
-    unresisted direction. When 0 < λᵢ ≤ tol (closed, but with a margin
-    below tol) z_j = −λᵢ is a violation at the tolerance's scale.
+    unresisted direction. When 0 < λᵢ ≤ tol the grasp is closed with a
+    margin below tol: reported not closed, with the internal force as a
+    "margin_below_tol" certificate.
     """
     tol = common["tol"]
     v = np.linalg.svd(W)[2][-1]
@@ -218,9 +226,12 @@ def _nullspace_closure(contacts, basis, W, sigma_min, rank_tol, common):
     z = np.zeros_like(lam)
     z[i], z[j] = lam[j], -lam[i]
     u = np.linalg.lstsq(W.T, z, rcond=None)[0]
-    cert, why = check_unresisted(W, basis, u, sigma_min, _unresisted_tol(tol))
+    cert, why = check_unresisted(W, basis, u, sigma_min, CERT_TOL)
+    if cert is None and margin > 0:
+        cert, why2 = _below_tol(W, basis, lam, sigma_min, rank_tol)
+        why = f"{why}; {why2}"
     if cert is None:
-        raise CertificateError(f"null-space unresisted direction fails its check: {why}")
+        raise CertificateError(f"null-space certificate fails its check: {why}")
     return ClosureResult(False, margin, None, None, cert, None, backend="nullspace", **common)
 
 

@@ -7,6 +7,8 @@
   c − ‖t‖ by at most √2). So the check proves that an exact internal force
   strictly inside the cones exists, which with full rank is force closure
   (Murray, Li and Sastry, Prop. 5.2).
+- Not closed by a margin in (0, tol]: the internal force, checked as above
+  ("margin_below_tol"); there is no unresisted wrench to show.
 - Not closed: a unit wrench direction u with Wᵢᵀu ∈ Kᵢ* for every cone (up to
   `tol`): no contact force has a negative component along u, so an external
   wrench along u cannot be resisted.
@@ -28,9 +30,11 @@ class Certificate:
     Attributes
     ----------
     kind : str
-        "internal_force" (closed) or "unresisted_wrench" (not closed).
+        "internal_force" (closed), "unresisted_wrench" (not closed), or
+        "margin_below_tol" (not closed because the margin, though positive,
+        is at most tol: the weights are an internal force with that margin).
     weights : (N,) array or None
-        Cone-basis weights of the internal force (closed).
+        Cone-basis weights of the internal force (closed, margin_below_tol).
     wrench : (d_w,) array or None
         Unit wrench direction u that cannot be resisted (not closed).
     residual : float

@@ -11,9 +11,16 @@ def _demo(args):
     from .analysis import force_closure
     from .examples import catalog
 
+    import solvers
+
     rows = []
     for name, contacts, cone in catalog():
-        result = force_closure(contacts, cone=cone, solver=args.solver)
+        try:
+            result = force_closure(contacts, cone=cone, solver=args.solver)
+        except solvers.SolverError as exc:
+            rows.append((name, f"{contacts.dim}D", str(len(contacts)), str(cone), "—", "—",
+                         f"n/a: {args.solver} cannot solve it", "—"))
+            continue
         times = []
         for _ in range(5):
             start = time.perf_counter()

@@ -118,6 +118,8 @@ class ContactSet:
         self = cls.__new__(cls)
         self.points, self.normals, self.friction = points, normals, friction
         self.torsion, self.model = torsion, model
+        for arr in (points, normals, friction, torsion, model):
+            arr.flags.writeable = False
         return self
 
     @property
@@ -146,6 +148,8 @@ class ContactSet:
                                        self.torsion[idx], self.model[idx])
 
     def __add__(self, other):
+        if not isinstance(other, ContactSet):
+            return NotImplemented
         return concatenate([self, other])
 
     def frictionless(self):

@@ -396,7 +396,7 @@ class HighsBackend(Backend):
     def solve(self, program, options):
         t0 = perf_counter()
         native = _native(program, options)
-        data = _Data(program)
+        data = program.cached("highs", lambda: _Data(program))
         t1 = perf_counter()
         h = _instance(native)
         data.pass_to(h, program.q, program.b)

@@ -173,6 +173,19 @@ class ConicProgram:
         self.q, self.A, self.b, self.cones, self.P, self.integer = q, A, b, tuple(cones), P, integer
         return self
 
+    def cached(self, key, make):
+        """``make()`` computed once per program and kept under `key`.
+
+        For backends' translations of A, b and the cones (row splits, index
+        arrays): a program's data are never changed in place (`with_data`
+        returns a new program), so what is derived from them stays valid.
+        """
+        cache = self.__dict__.setdefault("_derived", {})
+        value = cache.get(key)
+        if value is None:
+            value = cache[key] = make()
+        return value
+
     @property
     def n(self):
         """Number of variables."""

@@ -27,7 +27,7 @@ DIRECT_BACKENDS = _DIRECT = {
 }
 
 DEFAULT_ORDER = {
-    ProgramClass.LP: ("highs", "clarabel", "scipy", "scs", "cvxpy"),
+    ProgramClass.LP: ("clarabel", "highs", "scipy", "scs", "cvxpy"),
     ProgramClass.QP: ("clarabel", "osqp", "highs", "scs", "cvxpy"),
     ProgramClass.SOCP: ("clarabel", "scs", "cvxpy"),
     ProgramClass.QPSOC: ("clarabel", "scs", "cvxpy"),

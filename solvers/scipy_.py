@@ -158,7 +158,7 @@ class ScipyBackend(Backend):
 
     def _linprog(self, program, options, t0):
         native = native_options("scipy", options)
-        A_ub, b_ub, A_eq, b_eq, zero = _split(program)
+        A_ub, b_ub, A_eq, b_eq, zero = program.cached("scipy", lambda: _split(program))
         t1 = perf_counter()
         res = _call(linprog, program.q, A_ub=A_ub, b_ub=b_ub, A_eq=A_eq, b_eq=b_eq,
                     bounds=_FREE, method="highs", options=native)
