@@ -70,9 +70,14 @@ def main(argv=None):
     spatial = [random_spatial_grasp(4, 0.5, seed=s) for s in range(args.grasps)]
     planar = [random_planar_frictionless(4, seed=s) for s in range(args.grasps)]
     rows = []
-    cases = [("3D, 4 hard, 8 edges (LP)", spatial, 8, solvers.default_backend("LP"), "HIGHS"),
-             ("3D, 4 hard, 8 edges (LP)", spatial, 8, "clarabel", "CLARABEL"),
+    from solvers.highs_ import silence_banner
+
+    silence_banner()
+    cases = [("3D, 4 hard, 8 edges (LP)", spatial, 8, "clarabel", "CLARABEL"),
+             ("3D, 4 hard, 8 edges (LP)", spatial, 8, "highs", "HIGHS"),
              ("3D, 4 hard, exact (SOCP)", spatial, "exact", "clarabel", "CLARABEL")]
+    if "qpsolvers:daqp" in solvers.available_backends():
+        cases.insert(2, ("3D, 4 hard, 8 edges (LP)", spatial, 8, "qpsolvers:daqp", "DAQP"))
     for label, grasps, cone, backend, cvx_solver in cases:
         results = [force_closure(g, cone=cone, solver=backend) for g in grasps]
         t_call = timed(lambda g: force_closure(g, cone=cone, solver=backend), grasps, args.repeat)

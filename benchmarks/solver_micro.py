@@ -6,7 +6,7 @@ time per solve of every installed backend, the part spent outside the
 solver (translation and result assembly), and the same program solved
 through a fresh cvxpy problem.
 
-    python -m benchmarks.solver_micro [--repeat 200]
+    python -m benchmarks.solver_micro [--repeat 200] [--scaling]
 """
 
 from __future__ import annotations
@@ -34,6 +34,44 @@ def closure_programs():
     return out
 
 
+def planar_margin_lp(k, seed=0):
+    """The margin LP of k hard contacts (μ = 0.3) on an ellipse: 4 equalities, 2k columns."""
+    import numpy as np
+
+    from closure import ContactSet
+    from closure.cones import cone_basis
+    from closure.programs import margin_program
+    from closure.wrenches import basis_wrenches, reference
+
+    rng = np.random.default_rng(seed)
+    t = np.sort(rng.uniform(0, 2 * np.pi, k))
+    grasp = ContactSet(np.c_[2 * np.cos(t), np.sin(t)], -np.c_[np.cos(t) / 2, np.sin(t)],
+                       friction=0.3)
+    c, rho = reference(grasp)
+    basis = cone_basis(grasp, "exact")
+    return margin_program(basis_wrenches(grasp, basis, c, rho), basis)
+
+
+def scaling(sizes, names):
+    """Median-of-3 seconds per solve of the planar margin LP as it grows."""
+    rows = []
+    for k in sizes:
+        program = planar_margin_lp(k)
+        row = [f"{k} contacts ({program.n} columns)"]
+        for name in names:
+            try:
+                sol = solvers.solve(program, name, time_limit=20.0)
+                times = [sol.solve_time + sol.build_time]
+                for _ in range(2 if k <= 500 else 0):
+                    s = solvers.solve(program, name, time_limit=20.0)
+                    times.append(s.solve_time + s.build_time)
+                row.append(f"{statistics.median(times) * 1e3:.1f} ms ({sol.status})")
+            except solvers.SolverError as exc:
+                row.append(f"— ({str(exc)[:30]})")
+        rows.append(row)
+    return markdown_table(["margin LP"] + list(names), rows)
+
+
 def measure(program, name, repeat):
     sols = []
 
@@ -59,6 +97,8 @@ def fresh_cvxpy(program, solver, repeat):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=200)
+    parser.add_argument("--scaling", action="store_true",
+                        help="also time the margin LP at 50 to 5,000 contacts")
     args = parser.parse_args(argv)
     print(f"machine: {machine()}\n")
     for label, program in closure_programs().items():
@@ -91,6 +131,11 @@ def main(argv=None):
         print(markdown_table(("backend", "median µs/solve", "in solver µs", "outside µs",
                               "outside share", "answer"), rows))
         print()
+    if args.scaling:
+        names = [n for n in ("clarabel", "highs", "qpsolvers:daqp", "scs", "osqp")
+                 if n in solvers.available_backends()]
+        print("### Growth: planar margin LP, every contact hard (2 edges each)\n")
+        print(scaling((50, 500, 2000, 5000), names))
     return 0
 
 

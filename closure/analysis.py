@@ -10,6 +10,8 @@ why.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 import solvers
@@ -51,8 +53,13 @@ def _check_tol(tol):
 def contact_forces(contacts, basis, weights):
     """Per-contact forces (k, d) and torsional moments (k,) from basis weights."""
     k, d = len(contacts), contacts.dim
-    forces = np.zeros((k, d))
-    np.add.at(forces, basis.owner, weights[:, None] * basis.forces)
+    weighted = weights[:, None] * basis.forces
+    r = basis.size // k if k else 0
+    if (r and basis.size == r * k and not basis.moments.any()
+            and (basis.owner.reshape(k, r) == np.arange(k)[:, None]).all()):
+        return weighted.reshape(k, r, d).sum(axis=1), np.zeros(k)
+    forces = np.stack([np.bincount(basis.owner, weighted[:, i], minlength=k) for i in range(d)],
+                      axis=1)
     torsion = np.bincount(basis.owner, weights * basis.moments, minlength=k)
     return forces, torsion
 
@@ -67,6 +74,7 @@ def _rank(W):
     return rank, float(sigma[d_w - 1]), RANK_TOL * max(1.0, top)
 
 
+@lru_cache(maxsize=256)
 def _backend_order(kind, solver):
     """The requested (or default) backend, then up to two direct ones to retry with."""
     first = solver if solver is not None else solvers.default_backend(kind)
@@ -81,7 +89,7 @@ def _backend_order(kind, solver):
                 order.append(name)
         except solvers.SolverError:
             continue
-    return order
+    return tuple(order)
 
 
 def force_closure(contacts, cone="exact", solver=None, tol=1e-7, center=None, scale=None,

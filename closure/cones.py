@@ -108,6 +108,13 @@ def cone_basis(contacts: ContactSet, cone="exact") -> ConeBasis:
         return ConeBasis(cols, np.concatenate(moments), np.concatenate(owner),
                          np.ones(len(cols), dtype=bool), len(cols), (), cone)
     tangents = contacts.tangent_frame()
+    if cone == "exact" and lone.size == 0 and not (model == SOFT).any():
+        u, v = tangents[:, 0], tangents[:, 1]
+        cols = np.stack((n, mu[:, None] * u, mu[:, None] * v), axis=1).reshape(3 * k, 3)
+        normal = np.zeros(3 * k, dtype=bool)
+        normal[::3] = True
+        return ConeBasis(cols, np.zeros(3 * k), np.repeat(np.arange(k), 3), normal, 0,
+                         (3,) * k, cone)
     if cone == "exact":
         sizes = np.where(model[idx] == SOFT, 4, 3)
         start = (np.cumsum(sizes) - sizes).astype(int)
@@ -127,6 +134,10 @@ def cone_basis(contacts: ContactSet, cone="exact") -> ConeBasis:
                          lone.size, tuple(int(v) for v in sizes), cone)
     edges = _polyhedral_edges(n[idx], tangents[idx], mu[idx], cone)
     soft = model[idx] == SOFT
+    if not soft.any() and lone.size == 0:
+        cols = edges.reshape(-1, 3)
+        return ConeBasis(cols, np.zeros(len(cols)), np.repeat(idx, cone),
+                         np.ones(len(cols), dtype=bool), len(cols), (), cone)
     for sel, signs in ((~soft, (0.0,)), (soft, (1.0, -1.0))):
         if not sel.any():
             continue

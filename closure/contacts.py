@@ -18,11 +18,39 @@ MODEL_NAMES = ("frictionless", "hard", "soft")
 _MODEL_CODES = {name: code for code, name in enumerate(MODEL_NAMES)}
 
 
+def cross3(a, b):
+    """Row-wise cross products of two (k, 3) arrays (np.cross without its overhead)."""
+    out = np.empty_like(a)
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
+
+
 def _float_array(value, name):
     try:
         return np.array(value, dtype=float)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a (k, 2) or (k, 3) array of numbers") from None
+
+
+def _reference_hint(center, scale, dim):
+    if center is not None:
+        try:
+            center = np.array(center, dtype=float)
+        except (TypeError, ValueError):
+            center = np.full(dim + 1, np.nan)
+        if center.shape != (dim,) or not np.isfinite(center).all():
+            raise ValueError(f"center must be a finite point of shape ({dim},)")
+        center.flags.writeable = False
+    if scale is not None:
+        try:
+            scale = float(scale)
+        except (TypeError, ValueError):
+            scale = float("nan")
+        if not np.isfinite(scale) or scale <= 0:
+            raise ValueError("scale must be a finite number > 0")
+    return center, scale
 
 
 def _per_contact(value, k, name):
@@ -80,11 +108,17 @@ class ContactSet:
         hard otherwise). A hard contact with μ = 0 behaves as frictionless.
     torsion : float or (k,) array
         Torsional friction γ_i ≥ 0 of soft contacts (a length).
+    center, scale : optional
+        The object's torque reference point and scale, used by default by
+        every wrench computation on these contacts (shapes set their centroid
+        and size here); None: the mean of the points and their largest
+        distance from it (DESIGN.md).
     """
 
-    __slots__ = ("points", "normals", "friction", "torsion", "model")
+    __slots__ = ("points", "normals", "friction", "torsion", "model", "center", "scale")
 
-    def __init__(self, points, normals, friction=0.0, model="auto", torsion=0.0):
+    def __init__(self, points, normals, friction=0.0, model="auto", torsion=0.0, center=None,
+                 scale=None):
         points = _float_array(points, "points")
         normals = _float_array(normals, "normals")
         if points.ndim == 1 and points.size in (2, 3):
@@ -112,12 +146,14 @@ class ContactSet:
         self.model = _models(model, friction, torsion, k, dim)
         for arr in (self.points, self.normals, self.friction, self.torsion, self.model):
             arr.flags.writeable = False
+        self.center, self.scale = _reference_hint(center, scale, dim)
 
     @classmethod
-    def _from_arrays(cls, points, normals, friction, torsion, model):
+    def _from_arrays(cls, points, normals, friction, torsion, model, center=None, scale=None):
         self = cls.__new__(cls)
         self.points, self.normals, self.friction = points, normals, friction
         self.torsion, self.model = torsion, model
+        self.center, self.scale = center, scale
         for arr in (points, normals, friction, torsion, model):
             arr.flags.writeable = False
         return self
@@ -145,7 +181,7 @@ class ContactSet:
             index = [index]
         idx = np.arange(len(self))[index]
         return ContactSet._from_arrays(self.points[idx], self.normals[idx], self.friction[idx],
-                                       self.torsion[idx], self.model[idx])
+                                       self.torsion[idx], self.model[idx], self.center, self.scale)
 
     def __add__(self, other):
         if not isinstance(other, ContactSet):
@@ -156,11 +192,12 @@ class ContactSet:
         """The same points and normals with every contact frictionless."""
         k = len(self)
         return ContactSet._from_arrays(self.points, self.normals, np.zeros(k), np.zeros(k),
-                                       np.zeros(k, dtype=np.int8))
+                                       np.zeros(k, dtype=np.int8), self.center, self.scale)
 
     def with_friction(self, friction, model="auto", torsion=0.0):
         """The same points and normals with other friction (and model)."""
-        return ContactSet(self.points, self.normals, friction, model, torsion)
+        return ContactSet(self.points, self.normals, friction, model, torsion, self.center,
+                          self.scale)
 
     def transformed(self, rotation, translation=None):
         """The contacts moved rigidly: p ↦ R p + t, n ↦ R n."""
@@ -168,24 +205,33 @@ class ContactSet:
         if R.shape != (self.dim, self.dim):
             raise ValueError(f"rotation must be a ({self.dim}, {self.dim}) matrix, got {R.shape}")
         t = np.zeros(self.dim) if translation is None else np.asarray(translation, dtype=float)
+        center = None if self.center is None else R @ self.center + t
         return ContactSet._from_arrays(self.points @ R.T + t, self.normals @ R.T, self.friction,
-                                       self.torsion, self.model)
+                                       self.torsion, self.model, center, self.scale)
 
     def tangent_frame(self):
         """Unit tangents: (k, 2) t = n rotated by +90° in the plane; (k, 2, 3) (u, v) in space.
 
-        In space u is n × a, normalised, with a the coordinate axis least
-        aligned with n, and v = n × u, so (u, v, n) is right-handed.
+        In space (u, v, n) is a right-handed orthonormal frame built by the
+        branch-free construction of Duff et al., "Building an Orthonormal
+        Basis, Revisited" (JCGT 2017): with s = sign(n_z), a = −1/(s + n_z),
+        b = n_x n_y a: u = (1 + s n_x² a, s b, −s n_x), v = (b, s + n_y² a, −n_y).
         """
         n = self.normals
         if self.dim == 2:
             return np.stack([-n[:, 1], n[:, 0]], axis=1)
-        axis = np.zeros_like(n)
-        axis[np.arange(len(n)), np.argmin(np.abs(n), axis=1)] = 1.0
-        u = np.cross(n, axis)
-        u /= np.linalg.norm(u, axis=1, keepdims=True)
-        v = np.cross(n, u)
-        return np.stack([u, v], axis=1)
+        x, y, z = n[:, 0], n[:, 1], n[:, 2]
+        s = np.where(z >= 0.0, 1.0, -1.0)
+        a = -1.0 / (s + z)
+        b = x * y * a
+        frame = np.empty((n.shape[0], 2, 3))
+        frame[:, 0, 0] = 1.0 + s * x * x * a
+        frame[:, 0, 1] = s * b
+        frame[:, 0, 2] = -s * x
+        frame[:, 1, 0] = b
+        frame[:, 1, 1] = s + y * y * a
+        frame[:, 1, 2] = -y
+        return frame
 
     def __repr__(self):
         kinds = ", ".join(f"{(self.model == c).sum()} {MODEL_NAMES[c]}" for c in range(3)
@@ -201,7 +247,12 @@ def concatenate(sets):
     dims = {s.dim for s in sets}
     if len(dims) != 1:
         raise ValueError(f"sets must all be planar or all spatial, got dimensions {sorted(dims)}")
+    first = sets[0]
+    same = all(s.scale == first.scale and (s.center is first.center or (
+        s.center is not None and first.center is not None and np.array_equal(s.center, first.center)))
+        for s in sets)
     return ContactSet._from_arrays(
         *(np.concatenate([getattr(s, a) for s in sets]) for a in
-          ("points", "normals", "friction", "torsion", "model"))
+          ("points", "normals", "friction", "torsion", "model")),
+        first.center if same else None, first.scale if same else None,
     )

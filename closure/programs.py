@@ -7,6 +7,8 @@ every closure test.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 import scipy.sparse as sp
 
@@ -37,28 +39,42 @@ def margin_program(W, basis: ConeBasis) -> ConicProgram:
     s* ≤ 0 (Gᵢᵀu = yᵢ − s* e₁ ∈ Kᵢ*).
     """
     d_w, N = W.shape
+    indices, indptr, tail, b, q, cones = _margin_pattern(d_w, basis.normal.tobytes(),
+                                                         basis.n_nonneg, basis.soc_sizes)
+    vals = np.empty((N, d_w + 2))
+    vals[:, :d_w] = W.T
+    vals[:, d_w] = basis.normal
+    vals[:, d_w + 1] = -1.0
+    data = np.concatenate([vals.ravel(), tail])
+    A = sp.csc_matrix((data, indices.copy(), indptr.copy()), shape=(d_w + 1 + N, N + 1))
+    return ConicProgram._trusted(q.copy(), A, b.copy(), cones)
+
+
+@lru_cache(maxsize=128)
+def _margin_pattern(d_w, normal_bytes, n_nonneg, soc_sizes):
+    """Everything of the margin program that depends only on its structure."""
+    normal = np.frombuffer(normal_bytes, dtype=bool)
+    N = normal.size
     width = d_w + 2
     rows = np.empty((N, width), dtype=np.int32)
     rows[:, :d_w] = np.arange(d_w, dtype=np.int32)
     rows[:, d_w] = d_w
     rows[:, d_w + 1] = d_w + 1 + np.arange(N, dtype=np.int32)
-    vals = np.empty((N, width))
-    vals[:, :d_w] = W.T
-    vals[:, d_w] = basis.normal
-    vals[:, d_w + 1] = -1.0
-    axis_rows = d_w + 1 + np.flatnonzero(basis.normal).astype(np.int32)
+    axis_rows = d_w + 1 + np.flatnonzero(normal).astype(np.int32)
     indices = np.concatenate([rows.ravel(), axis_rows])
-    data = np.concatenate([vals.ravel(), np.ones(axis_rows.size)])
     indptr = np.empty(N + 2, dtype=np.int32)
     indptr[: N + 1] = np.arange(0, (N + 1) * width, width, dtype=np.int32)[: N + 1]
     indptr[N + 1] = indices.size
     m = d_w + 1 + N
-    A = sp.csc_matrix((data, indices, indptr), shape=(m, N + 1))
     b = np.zeros(m)
     b[d_w] = 1.0
     q = np.zeros(N + 1)
     q[N] = -1.0
-    return ConicProgram._trusted(q, A, b, [Zero(d_w + 1)] + cone_list(basis))
+    cones = [NonNeg(n_nonneg)] if n_nonneg else []
+    cones = tuple([Zero(d_w + 1)] + cones + [SOC(size) for size in soc_sizes])
+    for arr in (indices, indptr, b, q):
+        arr.flags.writeable = False
+    return indices, indptr, np.ones(axis_rows.size), b, q, cones
 
 
 def equilibrium_program(W, basis: ConeBasis, wrench, objective="feasible",

@@ -2,9 +2,10 @@
 
 The wrench of a force f at p is (f, (p − c) × f / ρ), with reference point c
 and torque scale ρ > 0; a pure moment τ (about the normal of a soft contact)
-contributes (0, τ n / ρ). Defaults (DESIGN.md): c is the object's centroid
-when a shape is given, else the mean of the contact points; ρ is the largest
-‖p_i − c‖ (1 when all contacts sit at c). Closure does not depend on c or ρ;
+contributes (0, τ n / ρ). Defaults (DESIGN.md): the contacts' own `center`
+and `scale` (a shape's centroid and size, set by `sample_boundary`), else
+c = the mean of the contact points and ρ = the largest ‖p_i − c‖ (1 when
+all contacts sit at c). Closure does not depend on c or ρ;
 metrics do, so results carry the c and ρ used.
 """
 
@@ -15,7 +16,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .cones import ConeBasis, check_cone, cone_basis
-from .contacts import FRICTIONLESS, SOFT, ContactSet
+from .contacts import FRICTIONLESS, SOFT, ContactSet, cross3
 
 
 class WrenchMatrix(NamedTuple):
@@ -30,8 +31,13 @@ class WrenchMatrix(NamedTuple):
 def reference(contacts: ContactSet, center=None, scale=None):
     """The torque reference point c and scale ρ (see the module docstring)."""
     d = contacts.dim
+    k = len(contacts)
+    if center is None and contacts.center is not None:
+        center = contacts.center
+    if scale is None and contacts.scale is not None:
+        scale = contacts.scale
     if center is None:
-        c = contacts.points.mean(axis=0) if len(contacts) else np.zeros(d)
+        c = contacts.points.sum(axis=0) / k if k else np.zeros(d)
     else:
         try:
             c = np.asarray(center, dtype=float)
@@ -40,8 +46,8 @@ def reference(contacts: ContactSet, center=None, scale=None):
         if c.shape != (d,) or not np.isfinite(c).all():
             raise ValueError(f"center must be a finite point of shape ({d},), got {np.shape(center)}")
     if scale is None:
-        r = np.linalg.norm(contacts.points - c, axis=1).max() if len(contacts) else 0.0
-        rho = float(r) if r > 1e-12 else 1.0
+        r = float(np.sqrt(((contacts.points - c) ** 2).sum(axis=1).max())) if k else 0.0
+        rho = r if r > 1e-12 else 1.0
     else:
         try:
             rho = float(scale)
@@ -61,7 +67,7 @@ def wrenches(points, forces, center, scale, moments=None, axes=None):
     if points.shape[1] == 2:
         torque = (r[:, 0] * forces[:, 1] - r[:, 1] * forces[:, 0]) / scale
         return np.vstack([forces.T, torque])
-    torque = np.cross(r, forces)
+    torque = cross3(r, forces)
     if moments is not None:
         torque = torque + moments[:, None] * axes
     return np.vstack([forces.T, torque.T / scale])

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
+from functools import lru_cache
 
 from .errors import SolverError
 from .program import ConicProgram, ProgramClass
@@ -39,6 +40,7 @@ DEFAULT_ORDER = {
 _cache = {}
 
 
+@lru_cache(maxsize=None)
 def _installed(module):
     return importlib.util.find_spec(module) is not None
 
@@ -100,6 +102,7 @@ def backends_for(kind):
     return [name for name, classes in available_backends().items() if kind in classes]
 
 
+@lru_cache(maxsize=None)
 def default_backend(kind):
     """The backend `solve` uses for a class when none is named."""
     kind = ProgramClass(kind)

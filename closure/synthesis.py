@@ -1,0 +1,390 @@
+"""Existence and synthesis of closure grasps: fingers everywhere, then as few as possible.
+
+- `exists_closure`: force closure of all candidates together (Mishra,
+  Schwartz and Sharir's "fingers everywhere"): a closure grasp exists on the
+  candidate set iff their cones positively span the wrench space.
+- `synthesize`: a closing subset of the candidates,
+  ``greedy`` (GRASP: delete redundant fingers while one exists), ``sparse``
+  (reweighted group-L1, Candès, Wakin and Boyd 2008, then pruning) or
+  ``milp`` (the exact minimum of DESIGN.md). Every answer is re-checked with
+  `force_closure` before it is returned.
+
+The reduction LPs, the sparse LP and the MILP use polyhedral cones (the
+planar cone is exact; in space, inscribed m-edge cones, so a subset closed
+for them is closed for the exact cones too).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+import solvers
+from solvers import ConicProgram, NonNeg, Zero
+
+from .analysis import force_closure
+from .cones import check_cone, cone_basis
+from .contacts import ContactSet
+from .results import ClosureResult
+from .wrenches import basis_wrenches, reference
+
+#: edges of the inscribed cone that the LP/MILP steps use for exact 3D cones
+SPATIAL_EDGES = 8
+METHODS = ("greedy", "sparse", "milp")
+
+
+@dataclass(frozen=True, repr=False)
+class Existence:
+    """Answer of `exists_closure`: does any closure grasp exist on the candidates?
+
+    Attributes
+    ----------
+    exists : bool
+    result : ClosureResult
+        Force closure of all candidates together; when no grasp exists its
+        certificate is the wrench no candidate can resist (e.g. a torque
+        about the axis of a frictionless surface of revolution).
+    candidates : ContactSet
+    """
+
+    exists: bool
+    result: ClosureResult
+    candidates: ContactSet
+
+    @property
+    def certificate(self):
+        return self.result.certificate
+
+    def __bool__(self):
+        return bool(self.exists)
+
+    def __repr__(self):
+        return (f"Existence(exists={self.exists}, candidates={len(self.candidates)}, "
+                f"margin={self.result.margin:.3g}, backend={self.result.backend!r})")
+
+
+@dataclass(frozen=True, repr=False)
+class Synthesis:
+    """A closing subset of the candidates.
+
+    Attributes
+    ----------
+    indices : (f,) int array
+        The chosen candidates (empty when no closure grasp exists).
+    contacts : ContactSet
+        ``candidates[indices]``.
+    result : ClosureResult
+        `force_closure` of the chosen fingers (with the requested cone), or
+        of all candidates when none closes.
+    method : str
+    iterations : int
+        LPs solved (greedy), reweighting rounds (sparse), branch-and-bound
+        nodes (milp, where the backend reports them).
+    optimal : bool
+        True only for ``milp`` when the solver proved the minimum.
+    """
+
+    indices: np.ndarray
+    contacts: ContactSet
+    result: ClosureResult
+    method: str
+    iterations: int
+    optimal: bool
+
+    @property
+    def found(self):
+        return bool(self.result.closed)
+
+    def __len__(self):
+        return int(self.indices.size)
+
+    def __repr__(self):
+        return (f"Synthesis({self.method}: {self.indices.size} fingers, closed={self.result.closed}, "
+                f"optimal={self.optimal}, iterations={self.iterations})")
+
+
+def _candidates(shape_or_candidates, n, spacing, friction, model, torsion, seed, where):
+    if isinstance(shape_or_candidates, ContactSet):
+        return shape_or_candidates
+    sample = getattr(shape_or_candidates, "sample_boundary", None)
+    if sample is None:
+        raise ValueError("shape_or_candidates must be a closure.shapes shape or a ContactSet, "
+                         f"got {type(shape_or_candidates).__name__}")
+    if n is None and spacing is None:
+        n = 1000
+    return sample(n=n, spacing=spacing, friction=friction, model=model, torsion=torsion,
+                  seed=seed, where=where)
+
+
+def exists_closure(shape_or_candidates, n=None, spacing=None, cone="exact", friction=0.0,
+                   model="auto", torsion=0.0, seed=None, where=None, solver=None, tol=1e-9,
+                   **options) -> Existence:
+    """Whether a closure grasp exists: force closure of all candidates at once.
+
+    Parameters
+    ----------
+    shape_or_candidates : closure.shapes shape or ContactSet
+        A shape is sampled with ``sample_boundary(n or spacing, friction=...,
+        model=..., torsion=..., seed=..., where=...)`` (n = 1000 when neither
+        is given); a ContactSet is used as it is.
+    cone, solver, options
+        As for `force_closure`. tol defaults to 1e-9 since the margin of N
+        candidates is at most 1/N.
+    """
+    candidates = _candidates(shape_or_candidates, n, spacing, friction, model, torsion, seed,
+                             where)
+    result = force_closure(candidates, cone=cone, solver=solver, tol=tol, **options)
+    return Existence(bool(result.closed), result, candidates)
+
+
+def _lp_basis(candidates, cone):
+    """A polyhedral basis for the LP steps, and its wrench matrix."""
+    lp_cone = cone if cone != "exact" or candidates.dim == 2 else SPATIAL_EDGES
+    basis = cone_basis(candidates, lp_cone)
+    c, rho = reference(candidates)
+    return basis, basis_wrenches(candidates, basis, c, rho)
+
+
+def simplex_vertices(d):
+    """d + 1 unit vectors around the origin: e_1 … e_d and −(1, …, 1)/√d.
+
+    The origin is interior to their convex hull (it is their combination with
+    weights 1, …, 1, √d over 1 + … + √d), so a cone containing all of them is
+    the whole space.
+    """
+    return np.vstack([np.eye(d), -np.ones((1, d)) / np.sqrt(d)])
+
+
+def _support_reduction(candidates, cone, solver):
+    """Fingers used by vertex solutions representing each simplex vertex.
+
+    For each v_k, minimise Σλ subject to Wλ = v_k, λ ≥ 0 with a simplex
+    backend (a vertex has at most d_w nonzero weights, Carathéodory); the
+    union of the supports positively spans R^(d_w). Re-solves on one
+    prepared HiGHS instance, changing only b.
+    """
+    basis, W = _lp_basis(candidates, cone)
+    d_w, N = W.shape
+    A = sp.vstack([sp.csc_matrix(W), -sp.identity(N, format="csc")], format="csc")
+    vertices = simplex_vertices(d_w)
+    program = ConicProgram(np.ones(N), A, np.concatenate([vertices[0], np.zeros(N)]),
+                           [Zero(d_w), NonNeg(N)])
+    names = solvers.available_backends()
+    backend = solver if solver is not None else next(
+        (b for b in ("highs", "scipy") if b in names), None)
+    prepared = solvers.prepare(program, backend)
+    used = np.zeros(len(candidates), dtype=bool)
+    solves = 0
+    for v in vertices:
+        sol = prepared.solve(b=np.concatenate([v, np.zeros(N)]))
+        solves += 1
+        if not sol.ok:
+            return None, solves
+        weights = sol.x
+        used[basis.owner[weights > 1e-9 * max(1.0, weights.max())]] = True
+    return np.flatnonzero(used), solves
+
+
+def prune_redundant(candidates, indices=None, cone="exact", solver=None, tol=1e-7, order=None):
+    """Delete redundant fingers one at a time until none is (the GRASP loop).
+
+    A finger is redundant when the others still close the object. Starting
+    from `indices` (default: all candidates), each finger in turn is removed
+    if the rest still closes; the result has no redundant finger. For
+    frictionless contacts it ends with at most 2·d_w fingers (a minimal
+    positive spanning set of R^d has at most 2d vectors, Steinitz).
+
+    Returns
+    -------
+    (indices, tests) : the kept candidates and the number of closure tests.
+    """
+    keep = list(np.arange(len(candidates)) if indices is None else np.asarray(indices))
+    tests = 0
+    for i in list(keep if order is None else order):
+        trial = [j for j in keep if j != i]
+        if not trial:
+            continue
+        tests += 1
+        if force_closure(candidates[np.array(trial)], cone=cone, solver=solver, tol=tol).closed:
+            keep = trial
+    return np.array(keep, dtype=int), tests
+
+
+def _greedy(candidates, cone, solver, tol):
+    start, solves = _support_reduction(candidates, cone, None)
+    if start is None or not force_closure(candidates[start], cone=cone, solver=solver,
+                                          tol=tol).closed:
+        start = np.arange(len(candidates))
+    keep, tests = prune_redundant(candidates, start, cone, solver, tol)
+    return keep, solves + tests, False
+
+
+def _sparse(candidates, cone, solver, tol, rounds=6):
+    """Reweighted group-L1 over the candidates (one group per finger).
+
+    minimise Σᵢ wᵢ tᵢ subject to W λᵏ = v_k (k = 0..d_w), 0 ≤ λᵏⱼ ≤ t_owner(j),
+    with wᵢ = 1/(tᵢ + δ) from the previous round; fingers with tᵢ ≤ 10⁻⁶·max t
+    are pruned, the rest verified and made irredundant.
+    """
+    basis, W = _lp_basis(candidates, cone)
+    d_w, N = W.shape
+    k = len(candidates)
+    K = d_w + 1
+    vertices = simplex_vertices(d_w)
+    n_var = K * N + k
+    Wb = sp.block_diag([sp.csc_matrix(W)] * K, format="csc")
+    eq = sp.hstack([Wb, sp.csc_matrix((K * d_w, k))], format="csc")
+    owner_cols = sp.csc_matrix((np.ones(N), (np.arange(N), basis.owner)), shape=(N, k))
+    cap = sp.hstack([sp.identity(K * N, format="csc"), -sp.vstack([owner_cols] * K)],
+                    format="csc")
+    nonneg = -sp.identity(n_var, format="csc")
+    A = sp.vstack([eq, cap, nonneg], format="csc")
+    b = np.concatenate([vertices.ravel(), np.zeros(K * N + n_var)])
+    cones = [Zero(K * d_w), NonNeg(K * N + n_var)]
+    weights = np.ones(k)
+    t = None
+    rounds_done = 0
+    for _ in range(rounds):
+        q = np.concatenate([np.zeros(K * N), weights])
+        sol = solvers.solve(ConicProgram(q, A, b, cones), solver)
+        rounds_done += 1
+        if not sol.ok:
+            break
+        new_t = sol.x[K * N:]
+        if t is not None and np.array_equal(new_t > 1e-6 * new_t.max(), t > 1e-6 * t.max()):
+            t = new_t
+            break
+        t = new_t
+        weights = 1.0 / (t + 1e-3 * t.max())
+    if t is None:
+        keep = np.arange(k)
+    else:
+        keep = np.flatnonzero(t > 1e-6 * t.max())
+        if not force_closure(candidates[keep], cone=cone, solver=None, tol=tol).closed:
+            keep = np.arange(k)
+    keep, tests = prune_redundant(candidates, keep, cone, None, tol,
+                                  order=None if t is None else keep[np.argsort(t[keep])])
+    return np.sort(keep), rounds_done, False
+
+
+def _finger_lower_bound(candidates, basis, d_w):
+    """⌈(d_w + 1)/s⌉ fingers at least, s the largest dimension of one finger's cone.
+
+    A sum of pointed cones whose dimensions add up to at most d_w is pointed,
+    so it is not R^(d_w): the dimensions must add up to d_w + 1 or more
+    (frictionless: d_w + 1 fingers; planar hard: 2; spatial hard: 3; soft: 2).
+    """
+    from .contacts import FRICTIONLESS, SOFT
+
+    model = candidates.model
+    frictional = (model != FRICTIONLESS) & (candidates.friction > 0)
+    if candidates.dim == 2:
+        s = 2 if frictional.any() else 1
+    else:
+        soft = (model == SOFT) & ((candidates.friction > 0) | (candidates.torsion > 0))
+        s = 4 if soft.any() else 3 if frictional.any() else 1
+    return int(np.ceil((d_w + 1) / s))
+
+
+def _milp(candidates, cone, solver, margin, max_fingers, time_limit):
+    """The exact minimum (DESIGN.md): binary zᵢ, W λᵏ = ε v_k, 0 ≤ λᵏⱼ ≤ z_owner(j)."""
+    basis, W = _lp_basis(candidates, cone)
+    d_w, N = W.shape
+    k = len(candidates)
+    K = d_w + 1
+    vertices = simplex_vertices(d_w)
+    n_var = K * N + k
+    Wb = sp.block_diag([sp.csc_matrix(W)] * K, format="csc")
+    eq = sp.hstack([Wb, sp.csc_matrix((K * d_w, k))], format="csc")
+    owner_cols = sp.csc_matrix((np.ones(N), (np.arange(N), basis.owner)), shape=(N, k))
+    cap = sp.hstack([sp.identity(K * N, format="csc"), -sp.vstack([owner_cols] * K)],
+                    format="csc")
+    bounds = sp.vstack([-sp.identity(n_var, format="csc"),
+                        sp.hstack([sp.csc_matrix((k, K * N)), sp.identity(k, format="csc")])],
+                       format="csc")
+    blocks = [eq, cap, bounds]
+    rhs = [margin * vertices.ravel(), np.zeros(K * N), np.zeros(n_var), np.ones(k)]
+    count = sp.hstack([sp.csc_matrix((1, K * N)), sp.csc_matrix(np.ones((1, k)))])
+    blocks.append(-count)
+    rhs.append([-float(_finger_lower_bound(candidates, basis, d_w))])
+    if max_fingers is not None:
+        blocks.append(count)
+        rhs.append([float(max_fingers)])
+    A = sp.vstack(blocks, format="csc")
+    b = np.concatenate(rhs)
+    cones = [Zero(K * d_w), NonNeg(A.shape[0] - K * d_w)]
+    q = np.concatenate([np.zeros(K * N), np.ones(k)])
+    integer = np.arange(K * N, n_var)
+    program = ConicProgram(q, A, b, cones, integer=integer)
+    options = {} if time_limit is None else {"time_limit": float(time_limit)}
+    sol = solvers.solve(program, solver, **options)
+    if sol.x is None:
+        return np.zeros(0, dtype=int), sol, False
+    z = sol.x[K * N:]
+    optimal = bool(sol.status is solvers.Status.OPTIMAL and sol.extras.get("optimal", True))
+    return np.flatnonzero(z > 0.5), sol, optimal
+
+
+def synthesize(candidates, method="greedy", cone="exact", margin=1e-2, max_fingers=None,
+               solver=None, time_limit=None, tol=1e-7) -> Synthesis:
+    """A closing subset of the candidates, with as few fingers as the method can.
+
+    Parameters
+    ----------
+    candidates : ContactSet
+        E.g. ``shape.sample_boundary(...)``; restrict it (``where=``) for
+        fixture planning.
+    method : "greedy", "sparse" or "milp"
+        greedy: vertex solutions of d_w + 1 LPs drop most candidates at once,
+        then the exact one-at-a-time deletion (`prune_redundant`) leaves no
+        redundant finger (≤ 2·d_w frictionless fingers). sparse: reweighted
+        group-L1, then the same pruning. milp: the minimum number of fingers
+        that produce ε·v_k for every simplex vertex v_k with weights ≤ 1
+        (ε = `margin`), through a MILP backend.
+    margin : float
+        ε of the MILP: the robustness a chosen grasp must have.
+    max_fingers : int, optional
+        milp: at most this many fingers (infeasible beyond); greedy/sparse:
+        a warning-free check, the result says whether it was met.
+    time_limit : float, optional
+        Seconds for the MILP; `optimal` says whether the minimum was proven.
+
+    Returns
+    -------
+    Synthesis
+        Re-checked with `force_closure`; empty indices when no closure grasp
+        exists on the candidates (the result then holds the certificate).
+    """
+    if not isinstance(candidates, ContactSet):
+        raise ValueError(f"candidates must be a ContactSet, got {type(candidates).__name__}")
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    cone = check_cone(cone)
+    margin = float(margin)
+    if not np.isfinite(margin) or margin <= 0:
+        raise ValueError(f"margin must be a finite number > 0, got {margin!r}")
+    if max_fingers is not None and (int(max_fingers) != max_fingers or max_fingers < 1):
+        raise ValueError(f"max_fingers must be a positive integer, got {max_fingers!r}")
+    if time_limit is not None and not float(time_limit) > 0:
+        raise ValueError(f"time_limit must be a number of seconds > 0, got {time_limit!r}")
+    if solver is not None:
+        solvers.get_backend(solver)
+    everything = force_closure(candidates, cone=cone, tol=min(tol, 1e-9))
+    if not everything.closed:
+        return Synthesis(np.zeros(0, dtype=int), candidates[np.zeros(0, dtype=int)], everything,
+                         method, 1, False)
+    if method == "greedy":
+        keep, iterations, optimal = _greedy(candidates, cone, solver, tol)
+    elif method == "sparse":
+        keep, iterations, optimal = _sparse(candidates, cone, solver, tol)
+    else:
+        keep, sol, optimal = _milp(candidates, cone, solver, margin, max_fingers, time_limit)
+        iterations = int(sol.iterations or 0)
+    chosen = candidates[keep]
+    result = force_closure(chosen, cone=cone, tol=tol) if keep.size else everything
+    if keep.size and not result.closed:
+        raise RuntimeError(f"{method} chose {keep.size} fingers that do not close the object; "
+                           "this is a bug: please report the candidates")
+    return Synthesis(keep, chosen, result, method, iterations, optimal)
