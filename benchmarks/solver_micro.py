@@ -55,10 +55,14 @@ def planar_margin_lp(k, seed=0):
 def scaling(sizes, names):
     """Median-of-3 seconds per solve of the planar margin LP as it grows."""
     rows = []
+    slow = set()
     for k in sizes:
         program = planar_margin_lp(k)
         row = [f"{k} contacts ({program.n} columns)"]
         for name in names:
+            if name in slow:
+                row.append("skipped (over 5 s at a smaller size)")
+                continue
             try:
                 sol = solvers.solve(program, name, time_limit=20.0)
                 times = [sol.solve_time + sol.build_time]
@@ -66,6 +70,8 @@ def scaling(sizes, names):
                     s = solvers.solve(program, name, time_limit=20.0)
                     times.append(s.solve_time + s.build_time)
                 row.append(f"{statistics.median(times) * 1e3:.1f} ms ({sol.status})")
+                if min(times) > 5.0:
+                    slow.add(name)
             except solvers.SolverError as exc:
                 row.append(f"— ({str(exc)[:30]})")
         rows.append(row)

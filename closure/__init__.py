@@ -7,14 +7,17 @@
 True
 """
 
+from . import shapes
 from .analysis import CertificateError, equilibrium, force_closure, form_closure
 from .certificates import Certificate
 from .contacts import ContactSet, concatenate
 from .results import ClosureResult, EquilibriumResult
+from .synthesis import Existence, Synthesis, exists_closure, prune_redundant, synthesize
 from .wrenches import WrenchMatrix, wrench_matrix
 
 __all__ = [
     "ContactSet", "concatenate", "wrench_matrix", "WrenchMatrix",
     "force_closure", "form_closure", "equilibrium",
     "ClosureResult", "EquilibriumResult", "Certificate", "CertificateError",
+    "exists_closure", "synthesize", "prune_redundant", "Existence", "Synthesis",
 ]
