@@ -32,6 +32,9 @@ from .wrenches import basis_wrenches, reference
 
 #: edges of the inscribed cone that the LP/MILP steps use for exact 3D cones
 SPATIAL_EDGES = 8
+#: smallest MILP margin ε: below it the targets ε·v_k come within the MILP
+#: solvers' feasibility tolerance (~1e-6) of λ = 0, which then passes as feasible
+MIN_MARGIN = 1e-4
 METHODS = ("greedy", "sparse", "milp")
 
 
@@ -76,8 +79,10 @@ class Synthesis:
     contacts : ContactSet
         ``candidates[indices]``.
     result : ClosureResult
-        `force_closure` of the chosen fingers (with the requested cone), or
-        of all candidates when none closes.
+        `force_closure` of the chosen fingers (with the requested cone); when
+        none were chosen (no grasp exists, or none within the MILP's
+        max_fingers, margin or time limit), of all the candidates, whose
+        certificate then tells whether any grasp exists at all.
     method : str
     iterations : int
         LPs solved (greedy), reweighting rounds (sparse), branch-and-bound
@@ -95,7 +100,8 @@ class Synthesis:
 
     @property
     def found(self):
-        return bool(self.result.closed)
+        """True when fingers were chosen and they close the object."""
+        return bool(self.indices.size) and bool(self.result.closed)
 
     def __len__(self):
         return int(self.indices.size)
@@ -112,10 +118,16 @@ def _candidates(shape_or_candidates, n, spacing, friction, model, torsion, seed,
     if sample is None:
         raise ValueError("shape_or_candidates must be a closure.shapes shape or a ContactSet, "
                          f"got {type(shape_or_candidates).__name__}")
-    if n is None and spacing is None:
+    if n is None and spacing is None and not _is_point_cloud(shape_or_candidates):
         n = 1000
     return sample(n=n, spacing=spacing, friction=friction, model=model, torsion=torsion,
                   seed=seed, where=where)
+
+
+def _is_point_cloud(shape):
+    from .shapes import PointCloud
+
+    return isinstance(shape, PointCloud)
 
 
 def exists_closure(shape_or_candidates, n=None, spacing=None, cone="exact", friction=0.0,
@@ -128,7 +140,7 @@ def exists_closure(shape_or_candidates, n=None, spacing=None, cone="exact", fric
     shape_or_candidates : closure.shapes shape or ContactSet
         A shape is sampled with ``sample_boundary(n or spacing, friction=...,
         model=..., torsion=..., seed=..., where=...)`` (n = 1000 when neither
-        is given); a ContactSet is used as it is.
+        is given; every point of a point cloud); a ContactSet is used as it is.
     cone, solver, options
         As for `force_closure`. tol defaults to 1e-9 since the margin of N
         candidates is at most 1/N.
@@ -262,9 +274,9 @@ def _sparse(candidates, cone, solver, tol, rounds=6):
         keep = np.arange(k)
     else:
         keep = np.flatnonzero(t > 1e-6 * t.max())
-        if not force_closure(candidates[keep], cone=cone, solver=None, tol=tol).closed:
+        if not force_closure(candidates[keep], cone=cone, solver=solver, tol=tol).closed:
             keep = np.arange(k)
-    keep, tests = prune_redundant(candidates, keep, cone, None, tol,
+    keep, tests = prune_redundant(candidates, keep, cone, solver, tol,
                                   order=None if t is None else keep[np.argsort(t[keep])])
     return np.sort(keep), rounds_done, False
 
@@ -327,6 +339,13 @@ def _milp(candidates, cone, solver, margin, max_fingers, time_limit):
     return np.flatnonzero(z > 0.5), sol, optimal
 
 
+def _number(value, name):
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number, got {value!r}") from None
+
+
 def synthesize(candidates, method="greedy", cone="exact", margin=1e-2, max_fingers=None,
                solver=None, time_limit=None, tol=1e-7) -> Synthesis:
     """A closing subset of the candidates, with as few fingers as the method can.
@@ -337,17 +356,21 @@ def synthesize(candidates, method="greedy", cone="exact", margin=1e-2, max_finge
         E.g. ``shape.sample_boundary(...)``; restrict it (``where=``) for
         fixture planning.
     method : "greedy", "sparse" or "milp"
-        greedy: vertex solutions of d_w + 1 LPs drop most candidates at once,
-        then the exact one-at-a-time deletion (`prune_redundant`) leaves no
-        redundant finger (≤ 2·d_w frictionless fingers). sparse: reweighted
+        greedy: vertex solutions of d_w + 1 LPs drop most candidates at once
+        (these LPs always use HiGHS, or SciPy's HiGHS: an interior-point answer
+        is not a vertex), then the exact one-at-a-time deletion
+        (`prune_redundant`, with `solver`) leaves no redundant finger
+        (≤ 2·d_w frictionless fingers). sparse: reweighted
         group-L1, then the same pruning. milp: the minimum number of fingers
         that produce ε·v_k for every simplex vertex v_k with weights ≤ 1
         (ε = `margin`), through a MILP backend.
     margin : float
-        ε of the MILP: the robustness a chosen grasp must have.
+        ε of the MILP (≥ 1e-4): the robustness a chosen grasp must have —
+        weights ≤ 1 per generator must produce ε·v_k. A weak grasp that
+        closes only below ε is not counted.
     max_fingers : int, optional
-        milp: at most this many fingers (infeasible beyond); greedy/sparse:
-        a warning-free check, the result says whether it was met.
+        milp only: at most this many fingers; none chosen (found False) when
+        no such grasp exists.
     time_limit : float, optional
         Seconds for the MILP; `optimal` says whether the minimum was proven.
 
@@ -362,16 +385,23 @@ def synthesize(candidates, method="greedy", cone="exact", margin=1e-2, max_finge
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     cone = check_cone(cone)
-    margin = float(margin)
-    if not np.isfinite(margin) or margin <= 0:
-        raise ValueError(f"margin must be a finite number > 0, got {margin!r}")
-    if max_fingers is not None and (int(max_fingers) != max_fingers or max_fingers < 1):
-        raise ValueError(f"max_fingers must be a positive integer, got {max_fingers!r}")
-    if time_limit is not None and not float(time_limit) > 0:
-        raise ValueError(f"time_limit must be a number of seconds > 0, got {time_limit!r}")
+    margin = _number(margin, "margin")
+    if not np.isfinite(margin) or margin < MIN_MARGIN:
+        raise ValueError(f"margin must be a finite number >= {MIN_MARGIN}, got {margin!r}")
+    if max_fingers is not None:
+        if isinstance(max_fingers, bool) or not isinstance(max_fingers, (int, np.integer)) \
+                or max_fingers < 1:
+            raise ValueError(f"max_fingers must be a positive integer, got {max_fingers!r}")
+        if method != "milp":
+            raise ValueError("max_fingers applies to method='milp' only (greedy and sparse "
+                             "return what they find; check len(result))")
+    if time_limit is not None:
+        time_limit = _number(time_limit, "time_limit")
+        if not time_limit > 0:
+            raise ValueError(f"time_limit must be a number of seconds > 0, got {time_limit!r}")
     if solver is not None:
         solvers.get_backend(solver)
-    everything = force_closure(candidates, cone=cone, tol=min(tol, 1e-9))
+    everything = force_closure(candidates, cone=cone, solver=solver, tol=min(tol, 1e-9))
     if not everything.closed:
         return Synthesis(np.zeros(0, dtype=int), candidates[np.zeros(0, dtype=int)], everything,
                          method, 1, False)
@@ -383,8 +413,10 @@ def synthesize(candidates, method="greedy", cone="exact", margin=1e-2, max_finge
         keep, sol, optimal = _milp(candidates, cone, solver, margin, max_fingers, time_limit)
         iterations = int(sol.iterations or 0)
     chosen = candidates[keep]
-    result = force_closure(chosen, cone=cone, tol=tol) if keep.size else everything
+    result = force_closure(chosen, cone=cone, solver=solver, tol=tol) if keep.size else everything
     if keep.size and not result.closed:
-        raise RuntimeError(f"{method} chose {keep.size} fingers that do not close the object; "
-                           "this is a bug: please report the candidates")
+        raise RuntimeError(f"{method} chose {keep.size} fingers that do not close the object "
+                           f"(the solver's answer failed the closure re-check; for milp, a "
+                           f"larger margin than {margin:g} keeps the targets clear of its "
+                           "feasibility tolerance)")
     return Synthesis(keep, chosen, result, method, iterations, optimal)

@@ -85,7 +85,7 @@ def _solution(program, result, build_time, solve_time):
 
 def _vector(values, size):
     arr = np.array(values, dtype=float)
-    if arr.shape != (size,) or not np.isfinite(arr.sum()):
+    if arr.shape != (size,) or not np.isfinite(arr).all():
         return finite_or_none(arr, size)
     return arr
 

@@ -25,7 +25,7 @@ from closure.synthesis import Existence, Synthesis, exists_closure, prune_redund
 from closure_checks import (assert_closed_certificate, assert_unresisted_certificate,
                             cube_seven_closing, generator_wrenches)
 
-PROPS = settings(max_examples=12, deadline=None, derandomize=True,
+PROPS = settings(max_examples=25, deadline=None, derandomize=True,
                  suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
 
 #: the L-shaped workpiece (CCW): edges 0 bottom y=0, 1 x=2 (y∈[0,1]), 2 y=1 (x∈[1,2]),
@@ -236,6 +236,22 @@ def test_ellipse_has_a_closure_grasp_but_disc_does_not():
     # meet in one point, so fingers everywhere close it (Markenscoff et al.).
     assert exists_closure(shapes.ellipse(1.0, 0.6), n=120).exists
     assert not exists_closure(shapes.disc(1.0), n=120).exists
+
+
+def test_exists_closure_on_a_point_cloud_uses_every_point_by_default():
+    # 50 points on the ellipse x²/4 + y² = 1 with outward normals ∝ (x/4, y) (flipped
+    # inward by point_cloud). A point cloud's sample_boundary() with neither n nor
+    # spacing returns every point, and exists_closure documents "n = 1000 when neither
+    # is given" for shapes, which a 50-point cloud cannot supply; fingers everywhere on
+    # a point cloud means all of its points. The ellipse (a ≠ b) has a closure grasp
+    # (Markenscoff et al.), so the answer is exists = True on 50 candidates.
+    th = np.linspace(0, 2 * np.pi, 50, endpoint=False)
+    P = np.c_[2 * np.cos(th), np.sin(th)]
+    N = np.c_[np.cos(th) / 4, np.sin(th)]
+    cloud = shapes.point_cloud(P, N)
+    assert exists_closure(cloud.sample_boundary()).exists       # all 50 points, as a ContactSet
+    e = exists_closure(cloud)
+    assert e.exists and len(e.candidates) == 50
 
 
 # =============================================================== greedy
@@ -634,3 +650,29 @@ def test_property_greedy_closed_and_irredundant_on_random_convex_polygons(poly, 
     assert irredundant(s.contacts)
     if mu == 0:
         assert 4 <= len(s) <= 6
+
+
+# =============================================================== milp margin extremes
+def test_milp_margin_too_large_for_any_grasp_returns_no_grasp():
+    # Rectangle, 16 candidates, c = centroid, ρ = size (the largest ‖p − c‖): each
+    # wrench w = (n, (p − c) × n / ρ) has ‖w‖ ≤ √(1 + 1) = √2, so with weights ≤ 1,
+    # ‖W λ‖ ≤ 16·√2 ≈ 22.6 < 100 = ‖ε v_k‖: the MILP is infeasible for ε = 100 and no
+    # grasp meets the requested robustness. Expected as for max_fingers: no fingers,
+    # found False.
+    s = synthesize(CANDS, method="milp", margin=100.0)
+    assert s.indices.size == 0
+    assert s.found is False
+
+
+def test_milp_tiny_margin_either_refused_or_answered_correctly():
+    # ε = 1e-6 is a valid "finite number > 0" by the docstring. The rectangle's 4-finger
+    # grasps exist (see the pinwheel), so a correct answer is 4 closing fingers; a
+    # ValueError naming margin (a documented lower limit) would also be acceptable.
+    # Never a RuntimeError "this is a bug".
+    try:
+        s = synthesize(CANDS, method="milp", margin=1e-6)
+    except ValueError as exc:
+        assert "margin" in str(exc)
+    else:
+        assert_valid_grasp(s, CANDS)
+        assert len(s) == 4
