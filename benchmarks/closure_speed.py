@@ -20,7 +20,6 @@ import statistics
 import time
 
 import cvxpy as cp
-import numpy as np
 
 import solvers
 from benchmarks.common import (machine, markdown_table, random_planar_frictionless,

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import time
 
 import solvers
 from benchmarks.common import machine, markdown_table, median_time, random_spatial_grasp

@@ -20,7 +20,7 @@ import numpy as np
 from scipy.spatial import ConvexHull
 
 from benchmarks.common import machine, markdown_table
-from closure import force_closure, shapes, wrench_matrix
+from closure import shapes, wrench_matrix
 from closure.synthesis import exists_closure, prune_redundant, synthesize
 
 

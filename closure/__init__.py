@@ -7,7 +7,7 @@
 True
 """
 
-from . import shapes
+from . import shapes  # noqa: F401  (closure.shapes after `import closure`)
 from .analysis import CertificateError, equilibrium, force_closure, form_closure
 from .certificates import Certificate
 from .contacts import ContactSet, concatenate

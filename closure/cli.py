@@ -17,7 +17,7 @@ def _demo(args):
     for name, contacts, cone in catalog():
         try:
             result = force_closure(contacts, cone=cone, solver=args.solver)
-        except solvers.SolverError as exc:
+        except solvers.SolverError:
             rows.append((name, f"{contacts.dim}D", str(len(contacts)), str(cone), "—", "—",
                          f"n/a: {args.solver} cannot solve it", "—"))
             continue

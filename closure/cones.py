@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .contacts import FRICTIONLESS, HARD, SOFT, ContactSet
+from .contacts import FRICTIONLESS, SOFT, ContactSet
 
 
 def check_cone(cone):

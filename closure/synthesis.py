@@ -233,6 +233,22 @@ def _greedy(candidates, cone, solver, tol):
     return keep, solves + tests, False
 
 
+def _vertex_blocks(W, basis, k):
+    """Rows shared by the sparse LP and the MILP, over x = (λ⁰ … λ^(d_w), t).
+
+    ``eq``: W λᵏ (one block per simplex vertex); ``cap``: λᵏⱼ − t_owner(j),
+    which the programs bound by 0 (t is the per-finger weight cap).
+    """
+    d_w, N = W.shape
+    K = d_w + 1
+    Wb = sp.block_diag([sp.csc_matrix(W)] * K, format="csc")
+    eq = sp.hstack([Wb, sp.csc_matrix((K * d_w, k))], format="csc")
+    owner_cols = sp.csc_matrix((np.ones(N), (np.arange(N), basis.owner)), shape=(N, k))
+    cap = sp.hstack([sp.identity(K * N, format="csc"), -sp.vstack([owner_cols] * K)],
+                    format="csc")
+    return K, simplex_vertices(d_w), K * N + k, eq, cap
+
+
 def _sparse(candidates, cone, solver, tol, rounds=6):
     """Reweighted group-L1 over the candidates (one group per finger).
 
@@ -243,14 +259,7 @@ def _sparse(candidates, cone, solver, tol, rounds=6):
     basis, W = _lp_basis(candidates, cone)
     d_w, N = W.shape
     k = len(candidates)
-    K = d_w + 1
-    vertices = simplex_vertices(d_w)
-    n_var = K * N + k
-    Wb = sp.block_diag([sp.csc_matrix(W)] * K, format="csc")
-    eq = sp.hstack([Wb, sp.csc_matrix((K * d_w, k))], format="csc")
-    owner_cols = sp.csc_matrix((np.ones(N), (np.arange(N), basis.owner)), shape=(N, k))
-    cap = sp.hstack([sp.identity(K * N, format="csc"), -sp.vstack([owner_cols] * K)],
-                    format="csc")
+    K, vertices, n_var, eq, cap = _vertex_blocks(W, basis, k)
     nonneg = -sp.identity(n_var, format="csc")
     A = sp.vstack([eq, cap, nonneg], format="csc")
     b = np.concatenate([vertices.ravel(), np.zeros(K * N + n_var)])
@@ -305,14 +314,7 @@ def _milp(candidates, cone, solver, margin, max_fingers, time_limit):
     basis, W = _lp_basis(candidates, cone)
     d_w, N = W.shape
     k = len(candidates)
-    K = d_w + 1
-    vertices = simplex_vertices(d_w)
-    n_var = K * N + k
-    Wb = sp.block_diag([sp.csc_matrix(W)] * K, format="csc")
-    eq = sp.hstack([Wb, sp.csc_matrix((K * d_w, k))], format="csc")
-    owner_cols = sp.csc_matrix((np.ones(N), (np.arange(N), basis.owner)), shape=(N, k))
-    cap = sp.hstack([sp.identity(K * N, format="csc"), -sp.vstack([owner_cols] * K)],
-                    format="csc")
+    K, vertices, n_var, eq, cap = _vertex_blocks(W, basis, k)
     bounds = sp.vstack([-sp.identity(n_var, format="csc"),
                         sp.hstack([sp.csc_matrix((k, K * N)), sp.identity(k, format="csc")])],
                        format="csc")

@@ -95,6 +95,22 @@ def recession_program(program: ConicProgram) -> ConicProgram:
     return ConicProgram(program.q, A, b, cones)
 
 
+def empty_program_answer(program: ConicProgram):
+    """(status, x, y) of a program with no variables: s = b must lie in K.
+
+    Infeasible programs get the Farkas certificate y = ±e_i of the most
+    violated row (Aᵀy = 0 trivially, bᵀy < 0, y ∈ K*).
+    """
+    from .program import cone_violation
+
+    if cone_violation(program.b, program.cones) <= 1e-9:
+        return Status.OPTIMAL, np.zeros(0), np.zeros(program.m)
+    y = np.zeros(program.m)
+    i = int(np.argmax(np.where(program.row_kind == 0, np.abs(program.b), -program.b)))
+    y[i] = -np.sign(program.b[i]) if program.row_kind[i] == 0 else 1.0
+    return Status.INFEASIBLE, None, y
+
+
 def objective_of(program: ConicProgram, x):
     """½ xᵀ P x + qᵀ x, or nan when x is None."""
     if x is None:
@@ -115,5 +131,6 @@ def finite_or_none(v, size):
     return arr
 
 
-__all__ = ["Backend", "PreparedSolver", "objective_of", "recession_program", "finite_or_none",
+__all__ = ["Backend", "PreparedSolver", "objective_of", "recession_program",
+           "empty_program_answer", "finite_or_none",
            "Solution", "Status", "SolverError", "ProgramClass", "perf_counter"]

@@ -15,7 +15,7 @@ import scipy.sparse as sp
 from .backend import Backend, PreparedSolver, finite_or_none, perf_counter
 from .errors import SolverError
 from .options import native_options
-from .program import SOC, NonNeg, ProgramClass, Zero, same_pattern
+from .program import SOC, NonNeg, ProgramClass, Zero
 from .solution import Solution, Status
 
 _S = clarabel.SolverStatus

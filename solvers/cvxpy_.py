@@ -35,12 +35,11 @@ import warnings
 
 import cvxpy as cp
 import numpy as np
-import scipy.sparse as sp
 from cvxpy.constraints import SOC as CvxpySOC
 from cvxpy.constraints import NonNeg as CvxpyNonNeg
 from cvxpy.error import SolverError as CvxpySolverError
 
-from .backend import Backend, finite_or_none, perf_counter
+from .backend import Backend, finite_or_none, perf_counter, recession_program
 from .errors import SolverError
 from .options import COMMON, native_options
 from .program import SOC, ConicProgram, NonNeg, ProgramClass, Zero
@@ -350,17 +349,7 @@ class CvxpyBackend(Backend):
         if program.integer is not None or program.residuals(sol.x)["primal"] > 1e-6 * (
                 1.0 + float(np.abs(program.b).max(initial=0.0))):
             return sol
-        blocks = [program.A]
-        cones = list(program.cones)
-        if program.P is not None:
-            blocks.append(program.P)
-            cones.append(Zero(n))
-        eye = sp.identity(n, format="csc")
-        blocks += [eye, -eye]
-        cones.append(NonNeg(2 * n))
-        A = sp.vstack(blocks, format="csc")
-        b = np.concatenate([np.zeros(A.shape[0] - 2 * n), np.ones(2 * n)])
-        problem, d, _ = build_cvxpy(ConicProgram._trusted(program.q, A, b, cones))
+        problem, d, _ = build_cvxpy(recession_program(program))
         if self._run(problem, solver, False, kwargs) is not None or \
                 problem.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
             return sol

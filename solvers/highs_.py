@@ -44,7 +44,8 @@ import threading
 import highspy
 import numpy as np
 
-from .backend import Backend, PreparedSolver, perf_counter, recession_program
+from .backend import (Backend, PreparedSolver, empty_program_answer, perf_counter,
+                      recession_program)
 from .errors import SolverError
 from .options import native_options
 from .program import ProgramClass, cone_violation
@@ -294,16 +295,6 @@ def _feasibility(program, native):
     return _run(h), h
 
 
-def _empty(program):
-    """The program with no variables: s = b must lie in K."""
-    if cone_violation(program.b, program.cones) <= 1e-9:
-        return Status.OPTIMAL, np.zeros(0), np.zeros(program.m)
-    y = np.zeros(program.m)
-    i = int(np.argmax(np.where(program.row_kind == 0, np.abs(program.b), -program.b)))
-    y[i] = -np.sign(program.b[i]) if program.row_kind[i] == 0 else 1.0
-    return Status.INFEASIBLE, None, y
-
-
 class _Raw:
     """What HiGHS returned for one run (read in the solver's time)."""
 
@@ -348,7 +339,7 @@ def _solution(program, raw):
               "ipm_iterations": info.ipm_iteration_count}
     x = y = None
     if model_status == _M.kModelEmpty:
-        status, x, y = _empty(program)
+        status, x, y = empty_program_answer(program)
     elif model_status == _M.kUnboundedOrInfeasible:
         if raw.decided == _M.kInfeasible:
             status = Status.INFEASIBLE

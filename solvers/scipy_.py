@@ -35,10 +35,10 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.optimize import Bounds, LinearConstraint, OptimizeWarning, linprog, milp
 
-from .backend import Backend, perf_counter
+from .backend import Backend, empty_program_answer, perf_counter
 from .errors import SolverError
 from .options import native_options
-from .program import ProgramClass, cone_violation
+from .program import ProgramClass
 from .solution import Solution, Status
 
 # HiGHS model status codes, as SciPy quotes them in its message
@@ -103,16 +103,6 @@ def _split(program):
             _select_rows(A, zero, n_eq), b[zero], zero)
 
 
-def _empty(program):
-    """The program with no variables: s = b must lie in K."""
-    if cone_violation(program.b, program.cones) <= 1e-9:
-        return Status.OPTIMAL, np.zeros(0), np.zeros(program.m)
-    y = np.zeros(program.m)
-    i = int(np.argmax(np.where(program.row_kind == 0, np.abs(program.b), -program.b)))
-    y[i] = -np.sign(program.b[i]) if program.row_kind[i] == 0 else 1.0
-    return Status.INFEASIBLE, None, y
-
-
 def _call(fn, *args, **kwargs):
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", OptimizeWarning)
@@ -136,7 +126,7 @@ def _objective(status, x, fun):
 
 
 def _empty_solution(program, t0):
-    status, x, y = _empty(program)
+    status, x, y = empty_program_answer(program)
     if program.integer is not None:
         y = None
     return Solution(status=status, x=x, y=y, objective=0.0 if x is not None else np.inf,

@@ -27,7 +27,7 @@ import scs
 from .backend import Backend, PreparedSolver, finite_or_none, perf_counter
 from .errors import SolverError
 from .options import native_options
-from .program import SOC, NonNeg, ProgramClass, Zero
+from .program import NonNeg, ProgramClass, Zero
 from .solution import Solution, Status
 
 _STATUS = {
