@@ -151,12 +151,31 @@ def exists_closure(shape_or_candidates, n=None, spacing=None, cone="exact", fric
     return Existence(bool(result.closed), result, candidates)
 
 
-def _lp_basis(candidates, cone):
-    """A polyhedral basis for the LP steps, and its wrench matrix."""
-    lp_cone = cone if cone != "exact" or candidates.dim == 2 else SPATIAL_EDGES
-    basis = cone_basis(candidates, lp_cone)
-    c, rho = reference(candidates)
-    return basis, basis_wrenches(candidates, basis, c, rho)
+class _BodySystem:
+    """One rigid body's candidates as synthesis sees them.
+
+    Synthesis needs three things of a candidate set, which chains provide
+    too (`closure.chains`): a polyhedral basis with its matrix of wrenches
+    (`lp`), a closure test of a subset (`closure`), and a finger lower bound.
+    """
+
+    def __init__(self, candidates, cone, solver):
+        self.candidates, self.cone, self.solver = candidates, cone, solver
+
+    def lp(self):
+        """A polyhedral basis for the LP steps, and its wrench matrix."""
+        C = self.candidates
+        lp_cone = self.cone if self.cone != "exact" or C.dim == 2 else SPATIAL_EDGES
+        basis = cone_basis(C, lp_cone)
+        c, rho = reference(C)
+        return basis, basis_wrenches(C, basis, c, rho)
+
+    def closure(self, indices, tol):
+        subset = self.candidates if indices is None else self.candidates[np.asarray(indices)]
+        return force_closure(subset, cone=self.cone, solver=self.solver, tol=tol)
+
+    def finger_bound(self, d_w):
+        return _finger_lower_bound(self.candidates, d_w)
 
 
 def simplex_vertices(d):
@@ -169,7 +188,7 @@ def simplex_vertices(d):
     return np.vstack([np.eye(d), -np.ones((1, d)) / np.sqrt(d)])
 
 
-def _support_reduction(candidates, cone, solver):
+def _support_reduction(system):
     """Fingers used by vertex solutions representing each simplex vertex.
 
     For each v_k, minimise Σλ subject to Wλ = v_k, λ ≥ 0 with a simplex
@@ -177,17 +196,16 @@ def _support_reduction(candidates, cone, solver):
     union of the supports positively spans R^(d_w). Re-solves on one
     prepared HiGHS instance, changing only b.
     """
-    basis, W = _lp_basis(candidates, cone)
+    basis, W = system.lp()
     d_w, N = W.shape
     A = sp.vstack([sp.csc_matrix(W), -sp.identity(N, format="csc")], format="csc")
     vertices = simplex_vertices(d_w)
     program = ConicProgram(np.ones(N), A, np.concatenate([vertices[0], np.zeros(N)]),
                            [Zero(d_w), NonNeg(N)])
     names = solvers.available_backends()
-    backend = solver if solver is not None else next(
-        (b for b in ("highs", "scipy") if b in names), None)
+    backend = next((b for b in ("highs", "scipy") if b in names), None)
     prepared = solvers.prepare(program, backend)
-    used = np.zeros(len(candidates), dtype=bool)
+    used = np.zeros(len(system.candidates), dtype=bool)
     solves = 0
     for v in vertices:
         sol = prepared.solve(b=np.concatenate([v, np.zeros(N)]))
@@ -212,24 +230,27 @@ def prune_redundant(candidates, indices=None, cone="exact", solver=None, tol=1e-
     -------
     (indices, tests) : the kept candidates and the number of closure tests.
     """
-    keep = list(np.arange(len(candidates)) if indices is None else np.asarray(indices))
+    return _prune(_BodySystem(candidates, check_cone(cone), solver), indices, tol, order)
+
+
+def _prune(system, indices, tol, order=None):
+    keep = list(np.arange(len(system.candidates)) if indices is None else np.asarray(indices))
     tests = 0
     for i in list(keep if order is None else order):
         trial = [j for j in keep if j != i]
         if not trial:
             continue
         tests += 1
-        if force_closure(candidates[np.array(trial)], cone=cone, solver=solver, tol=tol).closed:
+        if system.closure(trial, tol).closed:
             keep = trial
     return np.array(keep, dtype=int), tests
 
 
-def _greedy(candidates, cone, solver, tol):
-    start, solves = _support_reduction(candidates, cone, None)
-    if start is None or not force_closure(candidates[start], cone=cone, solver=solver,
-                                          tol=tol).closed:
-        start = np.arange(len(candidates))
-    keep, tests = prune_redundant(candidates, start, cone, solver, tol)
+def _greedy(system, tol):
+    start, solves = _support_reduction(system)
+    if start is None or not system.closure(start, tol).closed:
+        start = np.arange(len(system.candidates))
+    keep, tests = _prune(system, start, tol)
     return keep, solves + tests, False
 
 
@@ -249,16 +270,16 @@ def _vertex_blocks(W, basis, k):
     return K, simplex_vertices(d_w), K * N + k, eq, cap
 
 
-def _sparse(candidates, cone, solver, tol, rounds=6):
+def _sparse(system, tol, rounds=6):
     """Reweighted group-L1 over the candidates (one group per finger).
 
     minimise Σᵢ wᵢ tᵢ subject to W λᵏ = v_k (k = 0..d_w), 0 ≤ λᵏⱼ ≤ t_owner(j),
     with wᵢ = 1/(tᵢ + δ) from the previous round; fingers with tᵢ ≤ 10⁻⁶·max t
     are pruned, the rest verified and made irredundant.
     """
-    basis, W = _lp_basis(candidates, cone)
+    basis, W = system.lp()
     d_w, N = W.shape
-    k = len(candidates)
+    k = len(system.candidates)
     K, vertices, n_var, eq, cap = _vertex_blocks(W, basis, k)
     nonneg = -sp.identity(n_var, format="csc")
     A = sp.vstack([eq, cap, nonneg], format="csc")
@@ -269,7 +290,7 @@ def _sparse(candidates, cone, solver, tol, rounds=6):
     rounds_done = 0
     for _ in range(rounds):
         q = np.concatenate([np.zeros(K * N), weights])
-        sol = solvers.solve(ConicProgram(q, A, b, cones), solver)
+        sol = solvers.solve(ConicProgram(q, A, b, cones), system.solver)
         rounds_done += 1
         if not sol.ok:
             break
@@ -283,14 +304,13 @@ def _sparse(candidates, cone, solver, tol, rounds=6):
         keep = np.arange(k)
     else:
         keep = np.flatnonzero(t > 1e-6 * t.max())
-        if not force_closure(candidates[keep], cone=cone, solver=solver, tol=tol).closed:
+        if not system.closure(keep, tol).closed:
             keep = np.arange(k)
-    keep, tests = prune_redundant(candidates, keep, cone, solver, tol,
-                                  order=None if t is None else keep[np.argsort(t[keep])])
+    keep, tests = _prune(system, keep, tol, order=None if t is None else keep[np.argsort(t[keep])])
     return np.sort(keep), rounds_done, False
 
 
-def _finger_lower_bound(candidates, basis, d_w):
+def _finger_lower_bound(candidates, d_w):
     """⌈(d_w + 1)/s⌉ fingers at least, s the largest dimension of one finger's cone.
 
     A sum of pointed cones whose dimensions add up to at most d_w is pointed,
@@ -309,11 +329,11 @@ def _finger_lower_bound(candidates, basis, d_w):
     return int(np.ceil((d_w + 1) / s))
 
 
-def _milp(candidates, cone, solver, margin, max_fingers, time_limit):
+def _milp(system, margin, max_fingers, time_limit):
     """The exact minimum (DESIGN.md): binary zᵢ, W λᵏ = ε v_k, 0 ≤ λᵏⱼ ≤ z_owner(j)."""
-    basis, W = _lp_basis(candidates, cone)
+    basis, W = system.lp()
     d_w, N = W.shape
-    k = len(candidates)
+    k = len(system.candidates)
     K, vertices, n_var, eq, cap = _vertex_blocks(W, basis, k)
     bounds = sp.vstack([-sp.identity(n_var, format="csc"),
                         sp.hstack([sp.csc_matrix((k, K * N)), sp.identity(k, format="csc")])],
@@ -322,7 +342,7 @@ def _milp(candidates, cone, solver, margin, max_fingers, time_limit):
     rhs = [margin * vertices.ravel(), np.zeros(K * N), np.zeros(n_var), np.ones(k)]
     count = sp.hstack([sp.csc_matrix((1, K * N)), sp.csc_matrix(np.ones((1, k)))])
     blocks.append(-count)
-    rhs.append([-float(_finger_lower_bound(candidates, basis, d_w))])
+    rhs.append([-float(system.finger_bound(d_w))])
     if max_fingers is not None:
         blocks.append(count)
         rhs.append([float(max_fingers)])
@@ -333,7 +353,7 @@ def _milp(candidates, cone, solver, margin, max_fingers, time_limit):
     integer = np.arange(K * N, n_var)
     program = ConicProgram(q, A, b, cones, integer=integer)
     options = {} if time_limit is None else {"time_limit": float(time_limit)}
-    sol = solvers.solve(program, solver, **options)
+    sol = solvers.solve(program, system.solver, **options)
     if sol.x is None:
         return np.zeros(0, dtype=int), sol, False
     z = sol.x[K * N:]
@@ -403,19 +423,26 @@ def synthesize(candidates, method="greedy", cone="exact", margin=1e-2, max_finge
             raise ValueError(f"time_limit must be a number of seconds > 0, got {time_limit!r}")
     if solver is not None:
         solvers.get_backend(solver)
-    everything = force_closure(candidates, cone=cone, solver=solver, tol=min(tol, 1e-9))
+    return run_synthesis(_BodySystem(candidates, cone, solver), method, margin, max_fingers,
+                         time_limit, tol)
+
+
+def run_synthesis(system, method, margin=1e-2, max_fingers=None, time_limit=None, tol=1e-7):
+    """`synthesize` on any candidate system (a rigid body's, a chain's)."""
+    candidates = system.candidates
+    everything = system.closure(None, min(tol, 1e-9))
     if not everything.closed:
         return Synthesis(np.zeros(0, dtype=int), candidates[np.zeros(0, dtype=int)], everything,
                          method, 1, False)
     if method == "greedy":
-        keep, iterations, optimal = _greedy(candidates, cone, solver, tol)
+        keep, iterations, optimal = _greedy(system, tol)
     elif method == "sparse":
-        keep, iterations, optimal = _sparse(candidates, cone, solver, tol)
+        keep, iterations, optimal = _sparse(system, tol)
     else:
-        keep, sol, optimal = _milp(candidates, cone, solver, margin, max_fingers, time_limit)
+        keep, sol, optimal = _milp(system, margin, max_fingers, time_limit)
         iterations = int(sol.iterations or 0)
     chosen = candidates[keep]
-    result = force_closure(chosen, cone=cone, solver=solver, tol=tol) if keep.size else everything
+    result = system.closure(keep, tol) if keep.size else everything
     if keep.size and not result.closed:
         raise RuntimeError(f"{method} chose {keep.size} fingers that do not close the object "
                            f"(the solver's answer failed the closure re-check; for milp, a "
