@@ -10,6 +10,7 @@ True
 from . import shapes  # noqa: F401  (closure.shapes after `import closure`)
 from .analysis import CertificateError, equilibrium, force_closure, form_closure
 from .certificates import Certificate
+from .chains import Chain, chain_equilibrium, chain_force_closure, chain_synthesize
 from .contacts import ContactSet, concatenate
 from .results import ClosureResult, EquilibriumResult
 from .synthesis import Existence, Synthesis, exists_closure, prune_redundant, synthesize
@@ -20,4 +21,5 @@ __all__ = [
     "force_closure", "form_closure", "equilibrium",
     "ClosureResult", "EquilibriumResult", "Certificate", "CertificateError",
     "exists_closure", "synthesize", "prune_redundant", "Existence", "Synthesis",
+    "Chain", "chain_force_closure", "chain_equilibrium", "chain_synthesize",
 ]

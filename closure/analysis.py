@@ -127,6 +127,16 @@ def force_closure(contacts, cone="exact", solver=None, tol=1e-7, center=None, sc
     if solver is not None:
         solvers.get_backend(solver)
     cone, basis, W, c, rho = _setup(contacts, cone, center, scale)
+    return closure_of_matrix(contacts, basis, W, c, rho, cone, solver, tol, options)
+
+
+def closure_of_matrix(contacts, basis, W, c, rho, cone, solver, tol, options):
+    """Force closure from a cone basis and its (d_w, N) matrix of (generalized) wrenches.
+
+    The decision, program and certificates of `force_closure`, for any W
+    whose columns are the basis's generators (a rigid body's wrenches, a
+    chain's generalized forces).
+    """
     d_w, N = W.shape
     rank, sigma_min, rank_tol = _rank(W)
     common = dict(rank=rank, wrench_dim=d_w, cone=cone, center=c, scale=rho, tol=tol)
@@ -345,4 +355,5 @@ def _interpret_equilibrium(contacts, basis, W, w, sol, objective, conventions):
 
 
 __all__ = ["force_closure", "form_closure", "equilibrium", "CertificateError", "contact_forces",
+           "closure_of_matrix",
            "Certificate"]

@@ -1,0 +1,409 @@
+"""Planar serial chains of rigid bodies joined by revolute joints.
+
+n bodies, body 0 the base; joint k (hinge point J_k) joins bodies k and
+k + 1. Generalized coordinates: the base pose (x, y, θ) about the reference
+point c, then the n − 1 joint angles, so generalized forces live in
+R^(n+2). A force f at p on body b has the generalized force
+
+    (f, (p − c) × f / ρ, (p − J_0) × f / ρ, …, (p − J_(b−1)) × f / ρ, 0, …, 0)
+
+(Jᵀf, J the Jacobian of p; the joint rows are the joint torques, divided by
+the torque scale ρ like the base torque). Passive joints carry no torque, so
+equilibrium holds with equality in every row (Harada, Kaneko and Tsuji; the
+seed paper's "vector of generalized forces"). Force closure of a chain: the
+generalized forces of the contact cones positively span R^(n+2); with
+frictionless contacts that needs at least n + 3 contacts.
+
+Actuated joints with unbounded torque remove their row (the actuator takes
+any torque there); actuated joints with finite `torque_limits` do not change
+force closure — a closed convex cone K plus a bounded set B is R^d only if
+K = R^d — so closure treats them as passive, and their limits bound the
+torques in `chain_equilibrium`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+import solvers
+from solvers import ConicProgram, NonNeg, Zero
+
+from .analysis import CertificateError, closure_of_matrix, contact_forces
+from .certificates import check_unresisted, cone_slacks
+from .cones import check_cone, cone_basis
+from .contacts import ContactSet
+from .results import EquilibriumResult
+
+
+def _body_index(body, k, n):
+    body = np.asarray(body)
+    if body.ndim == 0:
+        body = np.full(k, int(body))
+    if body.shape != (k,) or (body.size and not np.issubdtype(body.dtype, np.integer)):
+        raise ValueError(f"body must be an integer or an array of {k} body indices")
+    if body.size and (body.min() < 0 or body.max() >= n):
+        raise ValueError(f"body indices must lie in [0, {n}) for a chain of {n} bodies, "
+                         f"got {body.min()}..{body.max()}")
+    return body.astype(int)
+
+
+class Chain:
+    """A planar serial chain (see the module docstring).
+
+    Parameters
+    ----------
+    joints : (n − 1, 2) array
+        Hinge points; joint k joins body k and body k + 1 (body 0 is the base).
+    bodies : list of n shapes, optional
+        Each body's shape (`closure.shapes` polygon, disc, ellipse, box or point
+        cloud) in the world frame at this placement; needed for
+        `sample_boundary` and for checking that each joint lies on or between
+        its two bodies.
+    center, scale : optional
+        Base reference point c and torque scale ρ (default: the centroid of
+        the bodies' centroids, or of the joints, and the largest distance
+        from c to a body's boundary or a joint).
+    actuated : (n − 1,) bool array, optional
+        Joints that may carry torque.
+    torque_limits : float or (n − 1,) array, optional
+        Bounds |τ_k| ≤ T_k of the actuated joints (inf: unbounded).
+    """
+
+    def __init__(self, joints, bodies=None, center=None, scale=None, actuated=None,
+                 torque_limits=None):
+        try:
+            J = np.array(joints, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError("joints must be an (n - 1, 2) array of hinge points") from None
+        if J.ndim == 1 and J.size == 2:
+            J = J[None, :]
+        if J.ndim != 2 or J.shape[1] != 2 or J.shape[0] < 1:
+            raise ValueError("joints must be an (n - 1, 2) array with n >= 2 bodies "
+                             f"(at least one hinge point), got shape {J.shape}")
+        if not np.isfinite(J).all():
+            raise ValueError("joints must be finite (no NaN or inf)")
+        self.joints = J
+        self.n_bodies = J.shape[0] + 1
+        m = J.shape[0]
+        act = np.zeros(m, dtype=bool) if actuated is None else np.asarray(actuated, dtype=bool)
+        if act.shape != (m,):
+            raise ValueError(f"actuated must be a boolean array of length {m}, got {act.shape}")
+        limits = np.full(m, np.inf) if torque_limits is None else np.asarray(torque_limits,
+                                                                              dtype=float)
+        if limits.ndim == 0:
+            limits = np.full(m, float(limits))
+        if limits.shape != (m,) or np.isnan(limits).any() or (limits < 0).any():
+            raise ValueError(f"torque_limits must be a number or {m} numbers >= 0")
+        self.actuated, self.torque_limits = act, limits
+        self.bodies = None
+        if bodies is not None:
+            bodies = list(bodies)
+            if len(bodies) != self.n_bodies:
+                raise ValueError(f"bodies must hold one shape per body ({self.n_bodies}), "
+                                 f"got {len(bodies)}")
+            for b, shape in enumerate(bodies):
+                if getattr(shape, "dim", None) != 2 or not hasattr(shape, "sample_boundary"):
+                    raise ValueError(f"bodies[{b}] must be a planar closure.shapes shape")
+            self.bodies = bodies
+            self._check_joints()
+        self.center, self.scale = self._reference(center, scale)
+
+    @property
+    def dim(self):
+        """n + 2: the dimension of generalized forces."""
+        return self.n_bodies + 2
+
+    @property
+    def free_rows(self):
+        """Joint rows an unbounded actuator removes from the closure question."""
+        return 3 + np.flatnonzero(self.actuated & np.isinf(self.torque_limits))
+
+    def _reference(self, center, scale):
+        if center is None:
+            pts = (np.array([s.centroid for s in self.bodies]) if self.bodies is not None
+                   else self.joints)
+            c = pts.mean(axis=0)
+        else:
+            c = np.asarray(center, dtype=float)
+            if c.shape != (2,) or not np.isfinite(c).all():
+                raise ValueError("center must be a finite point of shape (2,)")
+        if scale is None:
+            reach = [np.linalg.norm(self.joints - c, axis=1).max()]
+            if self.bodies is not None:
+                reach += [np.linalg.norm(s.centroid - c) + s.size for s in self.bodies]
+            rho = float(max(reach))
+            rho = rho if rho > 1e-12 else 1.0
+        else:
+            rho = float(scale)
+            if not np.isfinite(rho) or rho <= 0:
+                raise ValueError(f"scale must be a finite number > 0, got {scale!r}")
+        return c, rho
+
+    def _check_joints(self):
+        for k, J in enumerate(self.joints):
+            for b in (k, k + 1):
+                shape = self.bodies[b]
+                if _distance_to(shape, J) > 0.05 * shape.size:
+                    raise ValueError(f"joint {k} at {J} does not lie on or between bodies {k} "
+                                     f"and {k + 1} (it is {_distance_to(shape, J):.3g} from body "
+                                     f"{b}, more than 5% of its size)")
+
+    def generalized_forces(self, contacts, body, cone="exact"):
+        """The (n + 2, N) generalized forces of the contacts' cone generators.
+
+        Planar cones are always their two exact edges n ± μt (frictionless:
+        the normal); returns ``(matrix, owner)``, owner the contact of each
+        column.
+        """
+        G, basis = self._matrix(contacts, body, cone)
+        return G, basis.owner
+
+    def _matrix(self, contacts, body, cone="exact"):
+        if not isinstance(contacts, ContactSet) or contacts.dim != 2:
+            raise ValueError("contacts must be a planar ContactSet")
+        check_cone(cone)
+        body = _body_index(body, len(contacts), self.n_bodies)
+        basis = cone_basis(contacts, "exact")
+        p = contacts.points[basis.owner]
+        f = basis.forces
+        b = body[basis.owner]
+        G = np.zeros((self.dim, basis.size))
+        G[:2] = f.T
+        G[2] = _cross(p - self.center, f) / self.scale
+        for k, J in enumerate(self.joints):
+            on = b > k
+            G[3 + k, on] = _cross(p[on] - J, f[on]) / self.scale
+        return G, basis
+
+    def sample_boundary(self, n=None, spacing=None, friction=0.0, model="auto", seed=None,
+                        clearance=0.05):
+        """Candidates on every body's boundary and their body indices.
+
+        Skips points inside (or within `clearance`·size of) another body and
+        points within `clearance`·size of a joint. Returns ``(contacts, body)``
+        with the chain's center and scale set on the contacts.
+        """
+        if self.bodies is None:
+            raise ValueError("sample_boundary needs the chain's bodies")
+        sets, labels = [], []
+        for b, shape in enumerate(self.bodies):
+            C = shape.sample_boundary(n=n, spacing=spacing, friction=friction, model=model,
+                                      seed=seed)
+            keep = np.ones(len(C), dtype=bool)
+            for J in self.joints:
+                keep &= np.linalg.norm(C.points - J, axis=1) > clearance * shape.size
+            for other, oshape in enumerate(self.bodies):
+                if other != b:
+                    keep &= ~_inside_or_near(oshape, C.points, clearance * oshape.size)
+            sets.append(C[np.flatnonzero(keep)])
+            labels.append(np.full(int(keep.sum()), b))
+        from .contacts import concatenate
+
+        allc = concatenate(sets)
+        out = ContactSet(allc.points, allc.normals, allc.friction, allc.models, allc.torsion,
+                         center=self.center, scale=self.scale)
+        return out, np.concatenate(labels)
+
+    def __repr__(self):
+        return (f"Chain({self.n_bodies} bodies, {len(self.joints)} joints, "
+                f"{int(self.actuated.sum())} actuated)")
+
+
+def _cross(r, f):
+    return r[:, 0] * f[:, 1] - r[:, 1] * f[:, 0]
+
+
+def _distance_to(shape, point):
+    """Distance from a point to a planar shape (0 inside it)."""
+    return float(_signed_gap(shape, point[None, :])[0])
+
+
+def _signed_gap(shape, points):
+    """Per point: 0 inside the shape, else the distance to its boundary (approximate
+    for curved shapes and point clouds: the distance to a dense boundary sample)."""
+    from matplotlib.path import Path
+
+    outline = getattr(shape, "outline", None)
+    if outline is not None:
+        poly = outline() if callable(outline) else outline
+        inside = Path(poly).contains_points(points)
+        a, b = poly, np.roll(poly, -1, axis=0)
+        ab = b - a
+        t = np.clip(np.einsum("pkd,kd->pk", points[:, None, :] - a[None], ab)
+                    / np.einsum("kd,kd->k", ab, ab), 0.0, 1.0)
+        d = np.linalg.norm(points[:, None, :] - (a[None] + t[..., None] * ab[None]), axis=2)
+        return np.where(inside, 0.0, d.min(axis=1))
+    cloud = shape.sample_boundary().points
+    d = np.linalg.norm(points[:, None, :] - cloud[None], axis=2).min(axis=1)
+    return d
+
+
+def _inside_or_near(shape, points, distance):
+    return _signed_gap(shape, points) <= distance
+
+
+def _reduced(chain, G):
+    keep = np.setdiff1d(np.arange(chain.dim), chain.free_rows)
+    return G[keep]
+
+
+def chain_force_closure(chain, contacts, body, cone="exact", solver=None, tol=1e-7, **options):
+    """Force closure of a chain over R^(n+2) (passive joints: the joint-torque rows
+    are equality constraints of the margin program).
+
+    Unbounded actuated joints drop their row; bounded ones count as passive
+    (they cannot change closure, see the module docstring). Same program,
+    certificates and result as `force_closure`, with the generalized force
+    matrix as W; ``wrench_dim`` is the number of rows kept.
+    """
+    if not isinstance(chain, Chain):
+        raise ValueError(f"chain must be a Chain, got {type(chain).__name__}")
+    if solver is not None:
+        solvers.get_backend(solver)
+    G, basis = chain._matrix(contacts, body, cone)
+    return closure_of_matrix(contacts, basis, _reduced(chain, G), chain.center, chain.scale,
+                             "exact", solver, tol, options)
+
+
+def chain_equilibrium(chain, contacts, body, load, objective="feasible", solver=None,
+                      **options):
+    """Contact forces (and actuated joint torques) that balance a generalized load.
+
+    Solves Σ G λ + E τ + g = 0 with λ ≥ 0 in the cones, τ_k free within
+    |τ_k| ≤ T_k on actuated joints and 0 on passive ones. `load` is the
+    generalized load g in physical units: (f_x, f_y, base torque about the
+    chain's center, then joint torques), e.g. gravity on each body. Objectives
+    as in `equilibrium`: "feasible", "max_normal" (minimise the largest normal
+    force) or "sum_squares" (Σ‖fᵢ‖²).
+
+    Returns
+    -------
+    EquilibriumResult
+        ``forces`` per contact. The actuated joints' torques, in physical
+        units and in the order of the actuated joints, are
+        ``solution.x[N:N + a] * chain.scale`` (N = number of cone generators,
+        a = number of actuated joints). When infeasible, a certificate u (in
+        the units of the load) with Gᵀu in the dual cones, where the solver
+        gave a Farkas direction that passes the check (else None).
+    """
+    if not isinstance(chain, Chain):
+        raise ValueError(f"chain must be a Chain, got {type(chain).__name__}")
+    if objective not in ("feasible", "max_normal", "sum_squares"):
+        raise ValueError(f"objective must be 'feasible', 'max_normal' or 'sum_squares', "
+                         f"got {objective!r}")
+    G, basis = chain._matrix(contacts, body)
+    d, N = G.shape
+    g = np.asarray(load, dtype=float)
+    if g.shape != (d,) or not np.isfinite(g).all():
+        raise ValueError(f"load must be a finite array of shape ({d},), got {np.shape(load)}")
+    g_scaled = g.copy()
+    g_scaled[2:] /= chain.scale
+    act = np.flatnonzero(chain.actuated)
+    E = sp.csc_matrix((np.ones(act.size), (3 + act, np.arange(act.size))), shape=(d, act.size))
+    k = len(contacts)
+    nt = act.size
+    limits = chain.torque_limits[act] / chain.scale
+    bounded = np.flatnonzero(np.isfinite(limits))
+    extra = 1 if objective == "max_normal" else 0
+    n_var = N + nt + extra
+    rows = [sp.hstack([sp.csc_matrix(G), E, sp.csc_matrix((d, extra))], format="csc"),
+            sp.hstack([-sp.identity(N), sp.csc_matrix((N, nt + extra))], format="csc")]
+    rhs = [-g_scaled, np.zeros(N)]
+    if bounded.size:
+        sel = sp.csc_matrix((np.ones(bounded.size), (np.arange(bounded.size), N + bounded)),
+                            shape=(bounded.size, n_var))
+        rows += [sel, -sel]
+        rhs += [limits[bounded], limits[bounded]]
+    q = np.zeros(n_var)
+    P = None
+    if objective == "max_normal":
+        T = sp.csc_matrix((np.ones(N), (basis.owner, np.arange(N))), shape=(k, N))
+        rows.append(sp.hstack([T, sp.csc_matrix((k, nt)), -np.ones((k, 1))], format="csc"))
+        rhs.append(np.zeros(k))
+        q[-1] = 1.0
+    elif objective == "sum_squares":
+        F = sp.csc_matrix((basis.forces.ravel(), ((basis.owner[:, None] * 2 + np.arange(2)).ravel(),
+                                                  np.repeat(np.arange(N), 2))), shape=(2 * k, N))
+        P = sp.block_diag([2.0 * (F.T @ F), sp.csc_matrix((nt, nt))], format="csc")
+    A = sp.vstack(rows, format="csc")
+    b = np.concatenate(rhs)
+    program = ConicProgram(q, A, b, [Zero(d), NonNeg(A.shape[0] - d)], P=P)
+    sol = solvers.solve(program, solver, **options)
+    conventions = ("exact", chain.center, chain.scale, sol.backend)
+    if sol.ok and sol.x is not None:
+        x = sol.x[:N]
+        tau = sol.x[N:N + nt]
+        residual = float(np.linalg.norm(G @ x + E @ tau + g_scaled))
+        slack = float(cone_slacks(x, basis).min(initial=0.0))
+        scale = 1.0 + float(np.abs(g_scaled).max())
+        if residual > 1e-6 * scale or slack < -1e-7 * scale:
+            raise CertificateError(f"{sol.backend}: chain equilibrium forces fail the check "
+                                   f"(residual={residual:.2e}, slack={slack:.2e})")
+        forces, torsion = contact_forces(contacts, basis, x)
+        normal = np.einsum("ij,ij->i", forces, contacts.normals)
+        return EquilibriumResult(True, forces, torsion, float(normal.max(initial=0.0)), objective,
+                                 residual, None, sol, *conventions)
+    if sol.status.is_infeasible and sol.y is not None:
+        u = sol.y[:d].copy()
+        cert, why = check_unresisted(G, basis, u, 0.0, 1e-6)
+        if cert is not None:
+            u_phys = cert.wrench.copy()
+            u_phys[2:] /= chain.scale
+            u_phys /= np.linalg.norm(u_phys)
+            from .certificates import Certificate
+
+            cert = Certificate(cert.kind, None, u_phys, cert.residual, cert.slack, 0.0)
+        return EquilibriumResult(False, None, None, float("nan"), objective, float("nan"), cert,
+                                 sol, *conventions)
+    raise CertificateError(f"{sol.backend}: chain equilibrium solve ended with {sol.status}")
+
+
+class _ChainSystem:
+    """A chain's candidates as `closure.synthesis` sees them."""
+
+    def __init__(self, chain, candidates, body, solver):
+        self.chain, self.candidates, self.solver = chain, candidates, solver
+        self.body = _body_index(body, len(candidates), chain.n_bodies)
+        self.cone = "exact"
+
+    def lp(self):
+        G, basis = self.chain._matrix(self.candidates, self.body)
+        return basis, _reduced(self.chain, G)
+
+    def closure(self, indices, tol):
+        if indices is None:
+            return chain_force_closure(self.chain, self.candidates, self.body, solver=self.solver,
+                                       tol=tol)
+        idx = np.asarray(indices)
+        return chain_force_closure(self.chain, self.candidates[idx], self.body[idx],
+                                   solver=self.solver, tol=tol)
+
+    def finger_bound(self, d_w):
+        from .synthesis import _finger_lower_bound
+
+        return _finger_lower_bound(self.candidates, d_w)
+
+
+def chain_synthesize(chain, candidates, body, method="greedy", margin=1e-2, max_fingers=None,
+                     solver=None, time_limit=None, tol=1e-7):
+    """`synthesize` for a chain: the fewest contacts that close it (n + 3 frictionless).
+
+    Returns a `closure.synthesis.Synthesis`; the chosen contacts' bodies are
+    ``body[result.indices]``.
+    """
+    from .synthesis import METHODS, run_synthesis
+
+    if not isinstance(chain, Chain):
+        raise ValueError(f"chain must be a Chain, got {type(chain).__name__}")
+    if not isinstance(candidates, ContactSet):
+        raise ValueError(f"candidates must be a ContactSet, got {type(candidates).__name__}")
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    if solver is not None:
+        solvers.get_backend(solver)
+    return run_synthesis(_ChainSystem(chain, candidates, body, solver), method, margin,
+                         max_fingers, time_limit, tol)
+
+
+__all__ = ["Chain", "chain_force_closure", "chain_equilibrium", "chain_synthesize"]
