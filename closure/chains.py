@@ -345,8 +345,9 @@ def chain_equilibrium(chain, contacts, body, load, objective="feasible", solver=
         return EquilibriumResult(True, forces, torsion, float(normal.max(initial=0.0)), objective,
                                  residual, None, sol, *conventions)
     if sol.status.is_infeasible and sol.y is not None:
-        u = sol.y[:d].copy()
-        cert, why = check_unresisted(G, basis, u, 0.0, 1e-6)
+        cert, why = check_unresisted(G, basis, sol.y[:d].copy(), 0.0, 1e-6)
+        if cert is not None and not _blocks_load(cert.wrench, g_scaled, act, limits):
+            cert = None
         if cert is not None:
             u_phys = cert.wrench.copy()
             u_phys[2:] /= chain.scale
@@ -357,6 +358,17 @@ def chain_equilibrium(chain, contacts, body, load, objective="feasible", solver=
         return EquilibriumResult(False, None, None, float("nan"), objective, float("nan"), cert,
                                  sol, *conventions)
     raise CertificateError(f"{sol.backend}: chain equilibrium solve ended with {sol.status}")
+
+
+def _blocks_load(u, g, act, limits):
+    """Whether u proves no (λ, τ) balances g: besides Gᵀu ∈ K*, u_k = 0 on
+    unbounded actuated joints and uᵀg > Σ_bounded T_k |u_k|, since then
+    uᵀ(Gλ + Eτ + g) ≥ uᵀg − Σ T_k |u_k| > 0 for every feasible λ, τ."""
+    u_act = u[3 + act]
+    free = ~np.isfinite(limits)
+    if np.abs(u_act[free]).max(initial=0.0) > 1e-7:
+        return False
+    return float(u @ g) - float(np.abs(u_act[~free]) @ limits[~free]) > 1e-9
 
 
 class _ChainSystem:
