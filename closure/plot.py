@@ -1,4 +1,4 @@
-"""Pictures of planar grasps: the shape, its candidate contacts, the chosen fingers.
+"""Pictures of planar grasps: the shape (or a chain of bodies), its candidate contacts, the fingers.
 
 matplotlib is optional (``pip install closure-toolkit[plot]``) and imported
 only when a picture is drawn. Without an ``ax`` the figure is a plain
@@ -68,12 +68,7 @@ def plot_planar(shape=None, candidates=None, fingers=None, cone_length=None, ax=
     fingers = _planar(fingers, "fingers")
     if shape is not None and getattr(shape, "dim", None) != 2:
         raise ValueError(f"shape must be a planar shape (dim 2), got {shape!r}")
-    if ax is None:
-        fig = Figure(figsize=(6, 6))
-        FigureCanvasAgg(fig)
-        ax = fig.add_subplot()
-    else:
-        fig = ax.figure
+    fig, ax = _new_axes(ax, Figure, FigureCanvasAgg)
     if cone_length is None:
         if shape is not None:
             cone_length = 0.25 * shape.size
@@ -95,18 +90,36 @@ def plot_planar(shape=None, candidates=None, fingers=None, cone_length=None, ax=
         ax.plot(candidates.points[:, 0], candidates.points[:, 1], ".", color="tab:blue", markersize=3,
                 zorder=3, label=f"candidates ({len(candidates)})")
     if fingers is not None and len(fingers):
-        p, n = fingers.points, fingers.normals
-        t = fingers.tangent_frame()
-        mu = np.where(fingers.model == HARD, fingers.friction, 0.0)[:, None]
-        for k in np.flatnonzero(mu[:, 0] > 0):
-            wedge = np.array([p[k], p[k] - L * (n[k] + mu[k] * t[k]), p[k] - L * (n[k] - mu[k] * t[k])])
-            ax.add_patch(PolygonPatch(wedge, closed=True, facecolor="tab:orange", alpha=0.35,
-                                      edgecolor="tab:orange", zorder=4))
-        tail = p - L * n
-        ax.quiver(tail[:, 0], tail[:, 1], L * n[:, 0], L * n[:, 1], angles="xy", scale_units="xy",
-                  scale=1, color="tab:red", width=0.006, zorder=5)
-        ax.plot(p[:, 0], p[:, 1], "o", color="tab:red", markersize=7, zorder=6,
-                label=f"fingers ({len(fingers)})")
+        _draw_fingers(ax, fingers, L, PolygonPatch)
+        ax.plot(fingers.points[:, 0], fingers.points[:, 1], "o", color="tab:red", markersize=7,
+                zorder=6, label=f"fingers ({len(fingers)})")
+    return _finish(fig, ax, title, path)
+
+
+def _new_axes(ax, Figure, FigureCanvasAgg):
+    if ax is not None:
+        return ax.figure, ax
+    fig = Figure(figsize=(6, 6))
+    FigureCanvasAgg(fig)
+    return fig, fig.add_subplot()
+
+
+def _draw_fingers(ax, fingers, L, PolygonPatch, color="tab:red"):
+    """Friction wedges {p − s (n ± μt)} (μ > 0) and inward normal arrows from p − L n to p
+    (`color`: one colour or one per finger)."""
+    p, n = fingers.points, fingers.normals
+    t = fingers.tangent_frame()
+    mu = np.where(fingers.model == HARD, fingers.friction, 0.0)[:, None]
+    for k in np.flatnonzero(mu[:, 0] > 0):
+        wedge = np.array([p[k], p[k] - L * (n[k] + mu[k] * t[k]), p[k] - L * (n[k] - mu[k] * t[k])])
+        ax.add_patch(PolygonPatch(wedge, closed=True, facecolor="tab:orange", alpha=0.35,
+                                  edgecolor="tab:orange", zorder=4))
+    tail = p - L * n
+    ax.quiver(tail[:, 0], tail[:, 1], L * n[:, 0], L * n[:, 1], angles="xy", scale_units="xy",
+              scale=1, color=color, width=0.006, zorder=5)
+
+
+def _finish(fig, ax, title, path):
     ax.set_aspect("equal")
     ax.autoscale_view()
     ax.margins(0.1)
@@ -117,6 +130,72 @@ def plot_planar(shape=None, candidates=None, fingers=None, cone_length=None, ax=
     if path is not None:
         fig.savefig(path, dpi=120, bbox_inches="tight")
     return fig
+
+
+def plot_chain(chain, candidates=None, body=None, fingers=None, finger_body=None, ax=None,
+               path=None, title=None):
+    """Draw a planar chain: its bodies, joints, candidates and chosen contacts.
+
+    Body b is drawn in colour C<b> (matplotlib's cycle): its outline
+    (polygons, ellipses, discs) or its points (point clouds), the joints as
+    open circles, the candidates as dots in their body's colour (`body`: the
+    body index of each, e.g. from ``chain.sample_boundary()``; grey without
+    it), and the fingers as in `plot_planar` — inward normal arrows and,
+    when μ > 0, friction wedges — with markers in their body's colour
+    (`finger_body`, e.g. ``body[synthesis.indices]``).
+    Arrows are 0.25 × the mean body size long (0.25 × the spread of the
+    joints and contacts without bodies).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from .chains import Chain, _body_index
+
+    Figure, FigureCanvasAgg, PolygonPatch = _matplotlib()
+    from matplotlib.colors import to_rgba
+
+    if not isinstance(chain, Chain):
+        raise ValueError(f"chain must be a Chain, got {type(chain).__name__}")
+    candidates = _planar(candidates, "candidates")
+    fingers = _planar(fingers, "fingers")
+    n = chain.n_bodies
+    color = [f"C{b % 10}" for b in range(n)]
+
+    def colours(contacts, owner):  # grey when the bodies are not given
+        if owner is None:
+            return ["0.5"] * len(contacts)
+        return [color[b] for b in _body_index(owner, len(contacts), n)]
+
+    cand_colour = None if candidates is None else colours(candidates, body)
+    finger_colour = None if fingers is None else colours(fingers, finger_body)
+    fig, ax = _new_axes(ax, Figure, FigureCanvasAgg)
+    if chain.bodies is not None:
+        L = 0.25 * float(np.mean([s.size for s in chain.bodies]))
+        for b, shape in enumerate(chain.bodies):
+            outline = getattr(shape, "outline", None)
+            if outline is not None:
+                ax.add_patch(PolygonPatch(outline(), closed=True, facecolor=to_rgba(color[b], 0.15),
+                                          edgecolor=color[b], linewidth=1.5, zorder=1,
+                                          label=f"body {b}"))
+            else:
+                ax.plot(shape.points[:, 0], shape.points[:, 1], ".", color=color[b],
+                        markersize=2, alpha=0.5, zorder=1, label=f"body {b} (points)")
+    else:
+        pts = np.vstack([chain.joints] + [c.points for c in (candidates, fingers) if c is not None])
+        spread = float(np.linalg.norm(pts - pts.mean(axis=0), axis=1).max())
+        L = 0.25 * (spread if spread > 0 else 1.0)
+    ax.plot(chain.joints[:, 0], chain.joints[:, 1], "o", markersize=9, markerfacecolor="white",
+            markeredgecolor="black", markeredgewidth=1.5, zorder=7, label="joints")
+    if candidates is not None and len(candidates):
+        ax.scatter(candidates.points[:, 0], candidates.points[:, 1], s=6,
+                   c=cand_colour, zorder=3)
+    if fingers is not None and len(fingers):
+        _draw_fingers(ax, fingers, L, PolygonPatch, color="tab:red")
+        ax.scatter(fingers.points[:, 0], fingers.points[:, 1], s=60, zorder=6,
+                   c=finger_colour, edgecolors="tab:red", linewidths=1.5,
+                   label=f"contacts ({len(fingers)})")
+    return _finish(fig, ax, title, path)
 
 
 def plot_contacts(contacts, **kwargs):

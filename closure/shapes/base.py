@@ -1,0 +1,197 @@
+"""The `Shape` base class and the sampling helpers every shape uses."""
+
+from __future__ import annotations
+
+import numbers
+
+import numpy as np
+
+from ..contacts import ContactSet
+
+_GOLDEN_ANGLE = np.pi * (3.0 - np.sqrt(5.0))
+_PLASTIC = 1.32471795724474602596
+_DEFAULT_MARGIN = 1e-3
+
+
+# --------------------------------------------------------------------------- helpers
+def _positive(value, name):
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a finite number > 0, got {value!r}") from None
+    if not np.isfinite(x) or x <= 0:
+        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+    return x
+
+
+def _array(value, name, shape_text):
+    try:
+        arr = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a {shape_text} array of numbers") from None
+    return arr
+
+
+def _frozen(arr):
+    arr = np.array(arr, dtype=float)
+    arr.flags.writeable = False
+    return arr
+
+
+def _apportion(n, weights):
+    """Integer counts summing to n, proportional to weights (largest remainder)."""
+    quota = n * weights / weights.sum()
+    counts = np.floor(quota).astype(int)
+    rest = int(n - counts.sum())
+    if rest > 0:
+        counts[np.argsort(counts - quota, kind="stable")[:rest]] += 1
+    return counts
+
+
+def _runs(counts):
+    """For pieces with the given counts: (piece of each sample, index within its piece)."""
+    piece = np.repeat(np.arange(len(counts)), counts)
+    start = np.cumsum(counts) - counts
+    return piece, np.arange(piece.size) - start[piece]
+
+
+def _grid_cells(sides, counts):
+    """Cells (F, 2) of per-face grids with about counts[f] cells of side ≈ h_f = √(area_f / counts_f).
+
+    The shorter side gets c = max(1, round(side / h_f)) cells, the longer one
+    max(1, round(counts_f / c)), so each face is within c/2 of its count.
+    """
+    counts = np.asarray(counts)
+    short = sides.argmin(axis=1)
+    rows = np.arange(len(sides))
+    h = np.sqrt(sides.prod(axis=1) / np.maximum(counts, 1))
+    cells = np.empty(sides.shape, dtype=int)
+    cells[rows, short] = np.maximum(1, np.round(sides[rows, short] / h))
+    cells[rows, 1 - short] = np.maximum(1, np.round(counts / cells[rows, short]))
+    return np.where(counts[:, None] > 0, cells, 0)
+
+
+def _inset(u, margin):
+    """Map u ∈ [0, 1] to margin + (1 − 2·margin)·u, clear of both ends."""
+    return margin + (1.0 - 2.0 * margin) * u
+
+
+# --------------------------------------------------------------------------- base class
+class Shape:
+    """A rigid object's boundary, sampled into candidate contacts.
+
+    Attributes
+    ----------
+    dim : int
+        2 (planar) or 3 (spatial).
+    centroid : (d,) array
+        Area (2D) or volume (3D) centroid; the torque reference of the samples.
+    size : float
+        The largest distance from the centroid to the boundary; the torque scale.
+    n_parts : int
+        The number of boundary parts (labels run from 0 to n_parts − 1).
+    """
+
+    dim: int
+    centroid: np.ndarray
+    size: float
+    n_parts: int
+    _count_required = True
+
+    def sample_boundary(self, n=None, spacing=None, friction=0.0, model="auto", torsion=0.0,
+                        seed=None, where=None, margin=_DEFAULT_MARGIN, return_labels=False):
+        """Candidate contacts on the boundary, with inward unit normals.
+
+        Parameters
+        ----------
+        n : int, optional
+            Number of samples. Exact for every shape with a seed, and without one
+            for polygons, discs, ellipses, spheres, meshes and point clouds. Even
+            samples on a 3D box and a cylinder side form grids: each face is then
+            within half a grid row of its share of n (a few percent of n).
+        spacing : float, optional
+            Distance between neighbouring samples along the boundary: arc length
+            in 2D; in 3D a length h, each sample covering about h² of area.
+            Exactly one of n and spacing must be given (point clouds: at most one).
+        friction, model, torsion
+            Passed to `ContactSet`.
+        seed : None, int or numpy Generator
+            None: deterministic, evenly spaced samples. Otherwise random samples,
+            uniform with respect to boundary length or area.
+        where : iterable of int or callable, optional
+            Labels of the parts that may carry contacts (see the shape's
+            docstring for its numbering); n and spacing then refer to these parts.
+            A callable takes the (k, d) sample points and returns a boolean mask
+            of shape (k,); it filters the samples after they are drawn, so n is
+            then a density over the parts, not the count returned.
+        margin : float
+            Relative clearance from corners, edges and rims, 0 < margin < 0.25:
+            a fraction of each edge (polygon), face side (box), height or radius
+            (cylinder), or the least barycentric coordinate (mesh).
+        return_labels : bool
+            Also return the (k,) integer label of each sample's part.
+
+        Returns
+        -------
+        ContactSet, or (ContactSet, labels) when return_labels is True
+            With center = shape.centroid and scale = shape.size.
+        """
+        if n is not None and spacing is not None:
+            raise ValueError("give exactly one of n and spacing, not both")
+        if n is None and spacing is None and self._count_required:
+            raise ValueError("give exactly one of n (number of samples) and spacing")
+        if n is not None:
+            if isinstance(n, bool) or not isinstance(n, numbers.Integral) or n < 1:
+                raise ValueError(f"n must be an integer >= 1, got {n!r}")
+            n = int(n)
+        if spacing is not None:
+            spacing = _positive(spacing, "spacing")
+        try:
+            margin = float(margin)
+        except (TypeError, ValueError):
+            margin = float("nan")
+        if not 0.0 < margin < 0.25:
+            raise ValueError(f"margin must be a number with 0 < margin < 0.25, got {margin!r}")
+        parts, predicate = self._parse_where(where)
+        rng = None if seed is None else np.random.default_rng(seed)
+        points, normals, labels = self._sample(n, spacing, parts, rng, margin)
+        if predicate is not None:
+            mask = np.asarray(predicate(points))
+            if mask.shape != (points.shape[0],) or mask.dtype != bool:
+                raise ValueError(f"where(points) must return a boolean array of shape ({points.shape[0]},), "
+                                 f"got {mask.dtype} array of shape {mask.shape}")
+            points, normals, labels = points[mask], normals[mask], labels[mask]
+        contacts = ContactSet(points.reshape(-1, self.dim), normals.reshape(-1, self.dim), friction, model,
+                              torsion, center=self.centroid, scale=self.size)
+        return (contacts, labels.astype(int)) if return_labels else contacts
+
+    def _parse_where(self, where):
+        if where is None:
+            return np.arange(self.n_parts), None
+        if callable(where):
+            return np.arange(self.n_parts), where
+        try:
+            labels = np.asarray(list(where))
+        except TypeError:
+            raise ValueError("where must be None, an iterable of part labels or a callable "
+                             f"on points, got {type(where).__name__}") from None
+        if labels.size == 0:
+            raise ValueError("where selects no parts (empty list of labels)")
+        if labels.dtype.kind not in "iu" or labels.ndim != 1:
+            raise ValueError(f"where must hold integer part labels, got {labels.dtype} array "
+                             f"of shape {labels.shape}")
+        bad = (labels < 0) | (labels >= self.n_parts)
+        if bad.any():
+            raise ValueError(f"where labels must lie in 0..{self.n_parts - 1} "
+                             f"({type(self).__name__} has {self.n_parts} parts), got {labels[bad][0]}")
+        return np.unique(labels), None
+
+    def _sample(self, n, spacing, parts, rng, margin):
+        raise NotImplementedError
+
+    def __repr__(self):
+        c = ", ".join(f"{x:.4g}" for x in self.centroid)
+        return f"{type(self).__name__}({self._describe()}, centroid=({c}), size={self.size:.4g})"
+
+    def _describe(self):
+        return f"{self.n_parts} parts"
