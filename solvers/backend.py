@@ -8,6 +8,7 @@ import numpy as np
 
 from .errors import SolverError
 from .program import ConicProgram, ProgramClass
+from .program import cone_violation as _cone_violation
 from .solution import Solution, Status
 
 
@@ -111,6 +112,37 @@ def empty_program_answer(program: ConicProgram):
     return Status.INFEASIBLE, None, y
 
 
+def farkas_certificate(program, y, eps=1e-5):
+    """`y` when it certifies infeasibility (Aᵀy ≈ 0, bᵀy < 0, y ∈ K*), else None."""
+    if y is None:
+        return None
+    size = np.max(np.abs(y), initial=0.0)
+    by = float(program.b @ y)
+    if size == 0.0 or by >= 0.0:
+        return None
+    if _cone_violation(y, program.cones, zero_is_free=True) > eps * size:
+        return None
+    if np.max(np.abs(program.A.T @ y), initial=0.0) > eps * max(size, -by):
+        return None
+    return y
+
+
+def unbounded_ray(program, x, eps=1e-5):
+    """`x` when it is a ray of unboundedness (−Ax ∈ K, Px ≈ 0, qᵀx < 0), else None."""
+    if x is None:
+        return None
+    size = np.max(np.abs(x), initial=0.0)
+    qx = float(program.q @ x)
+    if size == 0.0 or qx >= 0.0:
+        return None
+    tol = eps * max(size, -qx)
+    if _cone_violation(-(program.A @ x), program.cones) > tol:
+        return None
+    if program.P is not None and np.max(np.abs(program.P @ x), initial=0.0) > tol:
+        return None
+    return x
+
+
 def objective_of(program: ConicProgram, x):
     """½ xᵀ P x + qᵀ x, or nan when x is None."""
     if x is None:
@@ -132,5 +164,5 @@ def finite_or_none(v, size):
 
 
 __all__ = ["Backend", "PreparedSolver", "objective_of", "recession_program",
-           "empty_program_answer", "finite_or_none",
+           "empty_program_answer", "farkas_certificate", "unbounded_ray", "finite_or_none",
            "Solution", "Status", "SolverError", "ProgramClass", "perf_counter"]

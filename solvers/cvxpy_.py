@@ -39,11 +39,11 @@ from cvxpy.constraints import SOC as CvxpySOC
 from cvxpy.constraints import NonNeg as CvxpyNonNeg
 from cvxpy.error import SolverError as CvxpySolverError
 
-from .backend import Backend, finite_or_none, perf_counter, recession_program
+from .backend import (Backend, farkas_certificate, finite_or_none, perf_counter,
+                      recession_program, unbounded_ray)
 from .errors import SolverError
 from .options import COMMON, native_options
 from .program import SOC, ConicProgram, NonNeg, ProgramClass, Zero
-from .qpsolvers_ import farkas_certificate, unbounded_ray
 from .solution import Solution, Status
 
 _STATUS = {

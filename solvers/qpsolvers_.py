@@ -30,10 +30,11 @@ import warnings
 import numpy as np
 import scipy.sparse as sp
 
-from .backend import Backend, finite_or_none, objective_of, perf_counter
+from .backend import (Backend, farkas_certificate, finite_or_none, objective_of, perf_counter,
+                      unbounded_ray)
 from .errors import SolverError
 from .options import native_options
-from .program import ProgramClass, cone_violation
+from .program import ProgramClass
 from .solution import Solution, Status
 
 #: solvers whose qpsolvers interface requires P positive definite (by their
@@ -247,37 +248,6 @@ def _kkt_ok(program, layout, x, y, eps):
     if abs_(r).max() > eps * (1.0 + dual_scale):
         return False
     return abs(pobj + by) <= eps * (1.0 + abs(pobj) + abs(by))
-
-
-def farkas_certificate(program, y, eps=1e-5):
-    """`y` when it certifies infeasibility (Aᵀy ≈ 0, bᵀy < 0, y ∈ K*), else None."""
-    if y is None:
-        return None
-    size = np.max(np.abs(y), initial=0.0)
-    by = float(program.b @ y)
-    if size == 0.0 or by >= 0.0:
-        return None
-    if cone_violation(y, program.cones, zero_is_free=True) > eps * size:
-        return None
-    if np.max(np.abs(program.A.T @ y), initial=0.0) > eps * max(size, -by):
-        return None
-    return y
-
-
-def unbounded_ray(program, x, eps=1e-5):
-    """`x` when it is a ray of unboundedness (−Ax ∈ K, Px ≈ 0, qᵀx < 0), else None."""
-    if x is None:
-        return None
-    size = np.max(np.abs(x), initial=0.0)
-    qx = float(program.q @ x)
-    if size == 0.0 or qx >= 0.0:
-        return None
-    tol = eps * max(size, -qx)
-    if cone_violation(-(program.A @ x), program.cones) > tol:
-        return None
-    if program.P is not None and np.max(np.abs(program.P @ x), initial=0.0) > tol:
-        return None
-    return x
 
 
 class QpsolversBackend(Backend):
