@@ -29,7 +29,7 @@ import scipy.sparse as sp
 import solvers
 from solvers import ConicProgram, NonNeg, Zero
 
-from .analysis import CertificateError, closure_of_matrix, contact_forces
+from .analysis import CertificateError, _check_tol, closure_of_matrix, contact_forces
 from .certificates import check_unresisted, cone_slacks
 from .cones import check_cone, cone_basis
 from .contacts import ContactSet
@@ -220,8 +220,13 @@ def _distance_to(shape, point):
 
 
 def _signed_gap(shape, points):
-    """Per point: 0 inside the shape, else the distance to its boundary (approximate
-    for curved shapes and point clouds: the distance to a dense boundary sample)."""
+    """Per point: 0 inside the shape, else its distance to the boundary.
+
+    Polygons: exact. Curved shapes: to their outline polygon. Point clouds:
+    to the nearest sample, less half the typical sample spacing (a point on
+    the sampled boundary between two samples counts as on it), and 0 when
+    the point lies behind the nearest sample's surface (inward side).
+    """
     from matplotlib.path import Path
 
     outline = getattr(shape, "outline", None)
@@ -234,9 +239,21 @@ def _signed_gap(shape, points):
                     / np.einsum("kd,kd->k", ab, ab), 0.0, 1.0)
         d = np.linalg.norm(points[:, None, :] - (a[None] + t[..., None] * ab[None]), axis=2)
         return np.where(inside, 0.0, d.min(axis=1))
-    cloud = shape.sample_boundary().points
-    d = np.linalg.norm(points[:, None, :] - cloud[None], axis=2).min(axis=1)
-    return d
+    cloud, inward = shape.points, shape.normals
+    dist = np.linalg.norm(points[:, None, :] - cloud[None], axis=2)
+    nearest = dist.argmin(axis=1)
+    d = dist[np.arange(len(points)), nearest]
+    behind = np.einsum("pd,pd->p", points - cloud[nearest], inward[nearest]) > 0
+    return np.where(behind, 0.0, np.maximum(d - 0.5 * _spacing(cloud), 0.0))
+
+
+def _spacing(cloud):
+    """Median distance from a sample to its nearest neighbour."""
+    if len(cloud) < 2:
+        return 0.0
+    d = np.linalg.norm(cloud[:, None, :] - cloud[None], axis=2)
+    np.fill_diagonal(d, np.inf)
+    return float(np.median(d.min(axis=1)))
 
 
 def _inside_or_near(shape, points, distance):
@@ -259,6 +276,7 @@ def chain_force_closure(chain, contacts, body, cone="exact", solver=None, tol=1e
     """
     if not isinstance(chain, Chain):
         raise ValueError(f"chain must be a Chain, got {type(chain).__name__}")
+    tol = _check_tol(tol)
     if solver is not None:
         solvers.get_backend(solver)
     G, basis = chain._matrix(contacts, body, cone)
@@ -404,16 +422,12 @@ def chain_synthesize(chain, candidates, body, method="greedy", margin=1e-2, max_
     Returns a `closure.synthesis.Synthesis`; the chosen contacts' bodies are
     ``body[result.indices]``.
     """
-    from .synthesis import METHODS, run_synthesis
+    from .synthesis import check_synthesis_arguments, run_synthesis
 
     if not isinstance(chain, Chain):
         raise ValueError(f"chain must be a Chain, got {type(chain).__name__}")
-    if not isinstance(candidates, ContactSet):
-        raise ValueError(f"candidates must be a ContactSet, got {type(candidates).__name__}")
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
-    if solver is not None:
-        solvers.get_backend(solver)
+    margin, time_limit = check_synthesis_arguments(candidates, method, margin, max_fingers,
+                                                   time_limit, solver)
     return run_synthesis(_ChainSystem(chain, candidates, body, solver), method, margin,
                          max_fingers, time_limit, tol)
 

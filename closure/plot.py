@@ -96,10 +96,10 @@ def plot_planar(shape=None, candidates=None, fingers=None, cone_length=None, ax=
     return _finish(fig, ax, title, path)
 
 
-def _new_axes(ax, Figure, FigureCanvasAgg):
+def _new_axes(ax, Figure, FigureCanvasAgg, figsize=(6, 6)):
     if ax is not None:
         return ax.figure, ax
-    fig = Figure(figsize=(6, 6))
+    fig = Figure(figsize=figsize)
     FigureCanvasAgg(fig)
     return fig, fig.add_subplot()
 
@@ -119,14 +119,14 @@ def _draw_fingers(ax, fingers, L, PolygonPatch, color="tab:red"):
               scale=1, color=color, width=0.006, zorder=5)
 
 
-def _finish(fig, ax, title, path):
+def _finish(fig, ax, title, path, legend=None):
     ax.set_aspect("equal")
     ax.autoscale_view()
     ax.margins(0.1)
     if title:
         ax.set_title(title)
     if ax.get_legend_handles_labels()[0]:
-        ax.legend(loc="upper right", fontsize="small")
+        ax.legend(fontsize="small", **(legend or {"loc": "upper right"}))
     if path is not None:
         fig.savefig(path, dpi=120, bbox_inches="tight")
     return fig
@@ -169,7 +169,7 @@ def plot_chain(chain, candidates=None, body=None, fingers=None, finger_body=None
 
     cand_colour = None if candidates is None else colours(candidates, body)
     finger_colour = None if fingers is None else colours(fingers, finger_body)
-    fig, ax = _new_axes(ax, Figure, FigureCanvasAgg)
+    fig, ax = _new_axes(ax, Figure, FigureCanvasAgg, figsize=(9, 5))
     if chain.bodies is not None:
         L = 0.25 * float(np.mean([s.size for s in chain.bodies]))
         for b, shape in enumerate(chain.bodies):
@@ -195,7 +195,8 @@ def plot_chain(chain, candidates=None, body=None, fingers=None, finger_body=None
         ax.scatter(fingers.points[:, 0], fingers.points[:, 1], s=60, zorder=6,
                    c=finger_colour, edgecolors="tab:red", linewidths=1.5,
                    label=f"contacts ({len(fingers)})")
-    return _finish(fig, ax, title, path)
+    return _finish(fig, ax, title, path, legend={"loc": "upper center", "ncols": n + 2,
+                                                  "bbox_to_anchor": (0.5, -0.08)})
 
 
 def plot_contacts(contacts, **kwargs):

@@ -368,6 +368,31 @@ def _number(value, name):
         raise ValueError(f"{name} must be a number, got {value!r}") from None
 
 
+def check_synthesis_arguments(candidates, method, margin, max_fingers, time_limit, solver):
+    """Validate what `synthesize` and `chain_synthesize` share; returns (margin, time_limit)."""
+    if not isinstance(candidates, ContactSet):
+        raise ValueError(f"candidates must be a ContactSet, got {type(candidates).__name__}")
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    margin = _number(margin, "margin")
+    if not np.isfinite(margin) or margin < MIN_MARGIN:
+        raise ValueError(f"margin must be a finite number >= {MIN_MARGIN}, got {margin!r}")
+    if max_fingers is not None:
+        if isinstance(max_fingers, bool) or not isinstance(max_fingers, (int, np.integer)) \
+                or max_fingers < 1:
+            raise ValueError(f"max_fingers must be a positive integer, got {max_fingers!r}")
+        if method != "milp":
+            raise ValueError("max_fingers applies to method='milp' only (greedy and sparse "
+                             "return what they find; check len(result))")
+    if time_limit is not None:
+        time_limit = _number(time_limit, "time_limit")
+        if not time_limit > 0:
+            raise ValueError(f"time_limit must be a number of seconds > 0, got {time_limit!r}")
+    if solver is not None:
+        solvers.get_backend(solver)
+    return margin, time_limit
+
+
 def synthesize(candidates, method="greedy", cone="exact", margin=1e-2, max_fingers=None,
                solver=None, time_limit=None, tol=1e-7) -> Synthesis:
     """A closing subset of the candidates, with as few fingers as the method can.
@@ -402,27 +427,9 @@ def synthesize(candidates, method="greedy", cone="exact", margin=1e-2, max_finge
         Re-checked with `force_closure`; empty indices when no closure grasp
         exists on the candidates (the result then holds the certificate).
     """
-    if not isinstance(candidates, ContactSet):
-        raise ValueError(f"candidates must be a ContactSet, got {type(candidates).__name__}")
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     cone = check_cone(cone)
-    margin = _number(margin, "margin")
-    if not np.isfinite(margin) or margin < MIN_MARGIN:
-        raise ValueError(f"margin must be a finite number >= {MIN_MARGIN}, got {margin!r}")
-    if max_fingers is not None:
-        if isinstance(max_fingers, bool) or not isinstance(max_fingers, (int, np.integer)) \
-                or max_fingers < 1:
-            raise ValueError(f"max_fingers must be a positive integer, got {max_fingers!r}")
-        if method != "milp":
-            raise ValueError("max_fingers applies to method='milp' only (greedy and sparse "
-                             "return what they find; check len(result))")
-    if time_limit is not None:
-        time_limit = _number(time_limit, "time_limit")
-        if not time_limit > 0:
-            raise ValueError(f"time_limit must be a number of seconds > 0, got {time_limit!r}")
-    if solver is not None:
-        solvers.get_backend(solver)
+    margin, time_limit = check_synthesis_arguments(candidates, method, margin, max_fingers,
+                                                   time_limit, solver)
     return run_synthesis(_BodySystem(candidates, cone, solver), method, margin, max_fingers,
                          time_limit, tol)
 
