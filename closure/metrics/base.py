@@ -1,0 +1,188 @@
+"""Shared pieces of the metrics: tolerances, `Score`, the per-grasp cache."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+import solvers
+
+from ..analysis import force_closure
+from ..cones import check_cone, cone_basis
+from ..contacts import ContactSet
+from ..wrenches import basis_wrenches, reference
+
+
+#: a hull metric at or below this (in the scaled wrench coordinates, which are
+#: O(1): normal components 1, torques divided by ρ) is "origin on the boundary": 0
+ZERO_TOL = 1e-10
+#: relative thickness σ_min/σ_max below which a point set counts as flat: its
+#: hull then lies in a slab of half-width σ_min, so its inradius is below that
+FLAT_TOL = 1e-10
+#: largest Minkowski-sum point set epsilon(norm="linf") hulls, per wrench dimension
+#: (6561 points in 6D, 4 hard contacts with 8 edges, already take ~5 s in qhull)
+MAX_MINKOWSKI_POINTS = {3: 200_000, 6: 20_000}
+
+#: every metric name `evaluate` knows
+METRICS = ("epsilon", "epsilon_linf", "volume", "min_singular_value", "isotropy", "margin",
+           "task_resistance", "min_force_for")
+#: what `evaluate` computes when metrics=None (plus task_resistance and
+#: min_force_for when task_vertices or wrench is given)
+DEFAULT_METRICS = ("epsilon", "volume", "min_singular_value", "isotropy", "margin")
+
+
+class MetricError(RuntimeError):
+    """qhull could not hull a full-dimensional, well-conditioned point set, even joggled."""
+
+
+# ====================================================================== results
+@dataclass(frozen=True, eq=False, repr=False)
+class Score:
+    """One metric's value with the conventions that made it.
+
+    Attributes
+    ----------
+    value : float
+        The metric; 0.0 for a grasp that is not closed (``inf`` for
+        `min_force_for` of a load that cannot be resisted).
+    metric : str
+        Its name ("epsilon", "epsilon_linf", "volume", ...).
+    center : (d,) array
+        Torque reference point c of the wrenches.
+    scale : float
+        Torque scale ρ: wrenches are (f, (p − c) × f / ρ).
+    cone : 'exact' or int
+        The friction cone model used.
+    details : dict
+        Metric-specific extras (qhull options, facet count, backend,
+        per-vertex values ...).
+    """
+
+    value: float
+    metric: str
+    center: np.ndarray
+    scale: float
+    cone: object
+    details: dict = field(default_factory=dict)
+
+    def __float__(self):
+        return float(self.value)
+
+    def __repr__(self):
+        c = np.array2string(np.asarray(self.center), precision=4, separator=", ")
+        return (f"Score({self.metric}={self.value:.6g}, center={c}, scale={self.scale:.4g}, "
+                f"cone={self.cone!r})")
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class EpsilonBounds:
+    """A certified interval lo ≤ Q_exact ≤ hi for the epsilon metric of exact cones.
+
+    Attributes
+    ----------
+    lo, hi : float
+        Q with the inscribed and with the circumscribed m-edge cones.
+    m : int
+    norm : str
+    center, scale : conventions used
+    details : dict
+    """
+
+    lo: float
+    hi: float
+    m: int
+    norm: str
+    center: np.ndarray
+    scale: float
+    details: dict = field(default_factory=dict)
+
+    @property
+    def width(self):
+        """hi − lo."""
+        return self.hi - self.lo
+
+    def __contains__(self, value):
+        return self.lo <= float(value) <= self.hi
+
+    def __repr__(self):
+        return (f"EpsilonBounds({self.norm}, m={self.m}: [{self.lo:.6g}, {self.hi:.6g}], "
+                f"width={self.width:.3g})")
+
+
+# ====================================================================== the shared context
+class _Grasp:
+    """One grasp with one cone and one reference; caches what several metrics share."""
+
+    def __init__(self, contacts, cone, center=None, scale=None, solver=None):
+        if not isinstance(contacts, ContactSet):
+            raise ValueError(f"contacts must be a ContactSet, got {type(contacts).__name__}")
+        self.contacts = contacts
+        self.cone = check_cone(cone)
+        self.center, self.scale = reference(contacts, center, scale)
+        if solver is not None:
+            solvers.get_backend(solver)
+        self.solver = solver
+        self._cache = {}
+
+    @property
+    def d_w(self):
+        return self.contacts.wrench_dim
+
+    def _cached(self, key, make):
+        if key not in self._cache:
+            self._cache[key] = make()
+        return self._cache[key]
+
+    def basis(self, cone):
+        """(ConeBasis, (d_w, N) wrench matrix) of a cone model."""
+        def make():
+            b = cone_basis(self.contacts, cone)
+            return b, basis_wrenches(self.contacts, b, self.center, self.scale)
+        return self._cached(("basis", cone), make)
+
+    def edges_cone(self, who):
+        """The int m whose edges give the hull metrics; 'exact' only in the plane."""
+        if self.cone != "exact":
+            return self.cone
+        if self.contacts.dim == 2:
+            return 3  # any m: a planar cone is exactly its two edges n ± μt
+        raise ValueError(
+            f"cone must be a number of edges m for {who} in 3D (the hull of an exact friction "
+            "cone has infinitely many generators); use epsilon_bounds(contacts, m) for a "
+            "certified interval around the exact-cone value")
+
+    def hull(self, norm, max_points=None, who="epsilon"):
+        """`_HullValue` of the Q1 ("l1") or Q∞ ("linf") wrench space."""
+        m = self.edges_cone(who)
+        return self._cached(("hull", norm, m, max_points),
+                            lambda: _hull_of(self, m, norm, max_points))
+
+    def closure(self):
+        """`force_closure` with this grasp's cone and reference (computed once)."""
+        return self._cached("closure", lambda: force_closure(
+            self.contacts, self.cone, solver=self.solver, center=self.center, scale=self.scale))
+
+    @property
+    def closed(self):
+        return bool(self.closure().closed)
+
+    def score(self, value, metric, **details):
+        return Score(float(value), metric, self.center, self.scale, self.cone, details)
+
+
+# ====================================================================== hulls
+@dataclass(frozen=True)
+class _HullValue:
+    q: float                     # inradius about the origin, 0 when not closed
+    volume: float                # 0 when not closed
+    equations: np.ndarray | None  # (F, d+1): a_f·x + b_f ≤ 0 inside, ‖a_f‖ = 1
+    reason: str                  # why the value is 0 ("" when closed)
+    options: str | None          # the qhull options that succeeded
+    points: int
+
+
+def _hull_of(grasp, m, norm, max_points):
+    from .hull import _wrench_space_hull
+
+    return _wrench_space_hull(grasp, m, norm, max_points)
