@@ -90,30 +90,45 @@ def equilibrium_program(W, basis: ConeBasis, wrench, objective="feasible",
     """
     d_w, N = W.shape
     k = int(owner_count if owner_count is not None else basis.owner.max(initial=-1) + 1)
-    Wblk = sp.csc_matrix(W)
-    neg_eye = -sp.identity(N, format="csc")
     cones = [Zero(d_w)] + cone_list(basis)
-    if objective == "max_normal":
-        normal_cols = np.flatnonzero(basis.normal)
-        T = sp.csc_matrix((np.ones(normal_cols.size), (basis.owner[normal_cols], normal_cols)),
-                          shape=(k, N))
-        A = sp.bmat([[Wblk, None], [neg_eye, None], [T, -np.ones((k, 1))]], format="csc")
-        b = np.concatenate([-wrench, np.zeros(N + k)])
+    max_normal = objective == "max_normal"
+    width = d_w + 1 + int(max_normal)
+    rows = np.empty((N, width), dtype=np.int32)
+    vals = np.empty((N, width))
+    rows[:, :d_w] = np.arange(d_w, dtype=np.int32)
+    vals[:, :d_w] = W.T
+    rows[:, d_w] = d_w + np.arange(N, dtype=np.int32)
+    vals[:, d_w] = -1.0
+    m = d_w + N
+    if max_normal:
+        rows[:, d_w + 1] = d_w + N + basis.owner
+        vals[:, d_w + 1] = basis.normal
+        indices = np.concatenate([rows.ravel(), d_w + N + np.arange(k, dtype=np.int32)])
+        data = np.concatenate([vals.ravel(), -np.ones(k)])
+        indptr = np.concatenate([np.arange(0, (N + 1) * width, width, dtype=np.int32),
+                                 [N * width + k]]).astype(np.int32)
+        m += k
+        cones.append(NonNeg(k))
+        shape = (m, N + 1)
         q = np.zeros(N + 1)
         q[N] = 1.0
-        cones = cones + [NonNeg(k)]
-        return ConicProgram(q, A, b, cones)
-    A = sp.vstack([Wblk, neg_eye], format="csc")
-    b = np.concatenate([-wrench, np.zeros(N)])
-    q = np.zeros(N)
+    else:
+        indices, data = rows.ravel(), vals.ravel()
+        indptr = np.arange(0, (N + 1) * width, width, dtype=np.int32)
+        shape = (m, N)
+        q = np.zeros(N)
+    A = sp.csc_matrix((data, indices, indptr), shape=shape)
+    b = np.zeros(m)
+    b[:d_w] = -wrench
     P = None
     if objective == "sum_squares":
         d = basis.forces.shape[1]
-        rows = (basis.owner[:, None] * d + np.arange(d)[None, :]).ravel()
+        frows = (basis.owner[:, None] * d + np.arange(d)[None, :]).ravel()
         cols = np.repeat(np.arange(N), d)
-        F = sp.csc_matrix((basis.forces.ravel(), (rows, cols)), shape=(k * d, N))
-        P = 2.0 * (F.T @ F)
-    return ConicProgram(q, A, b, cones, P=P)
+        F = sp.csc_matrix((basis.forces.ravel(), (frows, cols)), shape=(k * d, N))
+        P = sp.csc_matrix(2.0 * (F.T @ F))
+        P.sort_indices()
+    return ConicProgram._trusted(q, A, b, cones, P=P)
 
 
 def separating_program(W, basis: ConeBasis) -> ConicProgram:
