@@ -7,7 +7,7 @@
 True
 """
 
-from . import shapes  # noqa: F401  (closure.shapes after `import closure`)
+from . import batch, metrics, shapes  # noqa: F401  (closure.shapes etc. after `import closure`)
 from .analysis import CertificateError, equilibrium, force_closure, form_closure
 from .certificates import Certificate
 from .chains import Chain, chain_equilibrium, chain_force_closure, chain_synthesize

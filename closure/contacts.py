@@ -158,6 +158,10 @@ class ContactSet:
             arr.flags.writeable = False
         return self
 
+    def __reduce__(self):
+        return (_rebuild, (self.points, self.normals, self.friction, self.torsion, self.model,
+                           self.center, self.scale))
+
     @property
     def dim(self):
         """2 in the plane, 3 in space."""
@@ -237,6 +241,15 @@ class ContactSet:
         kinds = ", ".join(f"{(self.model == c).sum()} {MODEL_NAMES[c]}" for c in range(3)
                           if (self.model == c).any())
         return f"ContactSet({len(self)} contacts in {self.dim}D: {kinds or 'none'})"
+
+
+def _rebuild(points, normals, friction, torsion, model, center, scale):
+    """Unpickle a ContactSet with its arrays read-only again."""
+    if center is not None:
+        center = np.array(center)
+        center.flags.writeable = False
+    return ContactSet._from_arrays(np.array(points), np.array(normals), np.array(friction),
+                                   np.array(torsion), np.array(model), center, scale)
 
 
 def concatenate(sets):

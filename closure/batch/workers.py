@@ -1,0 +1,302 @@
+"""The worker side of `evaluate_many`: process pools, chunk transport, ordered results."""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import math
+import os
+import sys
+import time
+from collections.abc import Mapping
+
+
+#: The start method of `process_pool` (see the module docstring for why).
+DEFAULT_START_METHOD = "forkserver"
+#: Grasps above which ``progress=None`` shows a bar (on a terminal).
+PROGRESS_THRESHOLD = 1000
+#: Largest default chunk.
+MAX_CHUNK = 100
+#: Chunks per worker aimed at by the default chunksize.
+CHUNKS_PER_WORKER = 4
+#: Chunks in flight per worker.
+IN_FLIGHT_PER_WORKER = 4
+
+_PRELOAD = ["closure", "closure.metrics"]
+
+
+# ------------------------------------------------------------------ public helpers
+
+
+def process_pool(max_workers=None, start_method=None):
+    """A ``ProcessPoolExecutor`` with the start method chosen for batch evaluation.
+
+    start_method: None (`DEFAULT_START_METHOD`, "forkserver", falling back to
+    "spawn" where the platform has no forkserver), "forkserver", "spawn" or
+    "fork". With forkserver the server preloads closure and closure.metrics,
+    so each worker starts with them imported.
+    """
+    import multiprocessing as mp
+
+    if max_workers is not None and (isinstance(max_workers, bool)
+                                    or not isinstance(max_workers, int) or max_workers < 1):
+        raise ValueError(f"max_workers must be None or an int >= 1, got {max_workers!r}")
+    methods = mp.get_all_start_methods()
+    if start_method is None:
+        start_method = DEFAULT_START_METHOD if DEFAULT_START_METHOD in methods else "spawn"
+    if start_method not in methods:
+        raise ValueError(f"start_method must be one of {methods}, got {start_method!r}")
+    ctx = mp.get_context(start_method)
+    if start_method == "forkserver":
+        ctx.set_forkserver_preload(_preload_modules())
+    return cf.ProcessPoolExecutor(max_workers=max_workers, mp_context=ctx)
+
+
+def _preload_modules():
+    """closure, closure.metrics and the installed direct solver backends (their imports
+    are most of a worker's start-up: ~0.2 s for clarabel, highspy and scipy.optimize)."""
+    import importlib.util
+
+    from solvers.registry import DIRECT_BACKENDS
+
+    mods = [m for m in _PRELOAD if importlib.util.find_spec(m) is not None]
+    return mods + [m for m, dep in DIRECT_BACKENDS.values()
+                   if importlib.util.find_spec(dep) is not None]
+
+
+def worker_count(executor):
+    """How many tasks `executor` runs at once (1 for None; os.cpu_count() when unknown)."""
+    if executor is None:
+        return 1
+    n = getattr(executor, "_max_workers", None)  # ProcessPoolExecutor, ThreadPoolExecutor
+    if isinstance(n, int) and n > 0:
+        return n
+    client = getattr(executor, "_client", None)  # distributed.cfexecutor.ClientExecutor
+    if client is not None:
+        try:
+            n = sum(client.nthreads().values())
+        except Exception:  # noqa: BLE001 - a client that cannot answer: guess below
+            n = 0
+        if n > 0:
+            return n
+    return os.cpu_count() or 1
+
+
+def default_chunksize(n, workers):
+    """ceil(n / (CHUNKS_PER_WORKER · workers)), clipped to [1, MAX_CHUNK]."""
+    return max(1, min(MAX_CHUNK, math.ceil(n / (CHUNKS_PER_WORKER * max(1, workers)))))
+
+
+def _default_evaluator():
+    from ..metrics import evaluate
+
+    return evaluate
+
+
+def _describe(exc):
+    message = str(exc)
+    return f"{type(exc).__name__}: {message}" if message else type(exc).__name__
+
+
+def _evaluate_one(grasp, evaluate, call):
+    """(values, None) or (None, "Type: message") for one grasp; never raises an Exception."""
+    try:
+        fn = _default_evaluator() if evaluate is None else evaluate
+        values = fn(grasp, **call)
+        if not isinstance(values, Mapping):
+            raise TypeError(f"the evaluator must return a dict of metric values, got "
+                            f"{type(values).__name__}")
+        return dict(values), None
+    except Exception as exc:  # noqa: BLE001 - every failure of one grasp goes in its row
+        return None, _describe(exc)
+
+
+def _evaluate_chunk(chunk, evaluate, call):
+    """Worker task: a chunk (a list of grasps, or `_pack`'s arrays) → list of (values, error)."""
+    if isinstance(chunk, tuple) and chunk and chunk[0] == _PACKED:
+        chunk = _unpack(chunk)
+    return [_evaluate_one(g, evaluate, call) for g in chunk]
+
+
+_PACKED = "closure.batch:packed-contacts:v1"
+
+
+def _pack(grasps):
+    """A chunk of plain ContactSets of one dimension as concatenated arrays (else the list)."""
+    from ..contacts import ContactSet
+
+    if not grasps or any(type(g) is not ContactSet for g in grasps):
+        return grasps
+    dim = grasps[0].dim
+    if any(g.dim != dim for g in grasps):
+        return grasps
+    import numpy as np
+
+    counts = np.array([len(g) for g in grasps], dtype=np.int64)
+    centers = np.full((len(grasps), dim), np.nan)
+    has_center = np.zeros(len(grasps), dtype=bool)
+    for i, g in enumerate(grasps):
+        if g.center is not None:
+            centers[i], has_center[i] = g.center, True
+    scales = np.array([np.nan if g.scale is None else g.scale for g in grasps])
+    cat = [np.concatenate([getattr(g, a) for g in grasps]) for a in
+           ("points", "normals", "friction", "torsion", "model")]
+    return (_PACKED, counts, *cat, centers, has_center, scales)
+
+
+def _unpack(packed):
+    import numpy as np
+
+    from ..contacts import ContactSet
+
+    _, counts, points, normals, friction, torsion, model, centers, has_center, scales = packed
+    ends = np.cumsum(counts)
+    out = []
+    start = 0
+    for i, end in enumerate(ends.tolist()):
+        center = centers[i].copy() if has_center[i] else None
+        if center is not None:
+            center.flags.writeable = False
+        scale = None if np.isnan(scales[i]) else float(scales[i])
+        sl = slice(start, end)
+        out.append(ContactSet._from_arrays(points[sl], normals[sl], friction[sl], torsion[sl],
+                                           model[sl], center, scale))
+        start = end
+    return out
+
+
+# ------------------------------------------------------------------ dispatch
+def _run_chunks(executor, grasps, chunksize, evaluate, call, workers, bar):
+    n = len(grasps)
+    results = [None] * n
+    starts = list(range(0, n, chunksize))
+    limit = max(2, IN_FLIGHT_PER_WORKER * workers)
+    pending = {}  # future -> (start, stop)
+    retry = []    # chunks that failed as a whole while the executor still works
+
+    def fail(start, stop, error):
+        for i in range(start, stop):
+            results[i] = (None, error)
+        if bar is not None:
+            bar.update(stop - start)
+
+    def submit(start, stop):
+        chunk = grasps[start:stop]
+        try:
+            future = executor.submit(_evaluate_chunk, _pack(chunk), evaluate, call)
+        except Exception as exc:  # noqa: BLE001 - a broken or shut-down executor, unpicklable work
+            fail(start, stop, _describe(exc))
+            return
+        pending[future] = (start, stop)
+
+    def collect(done):
+        for future in done:
+            start, stop = pending.pop(future)
+            try:
+                out = future.result()
+                if not isinstance(out, list) or len(out) != stop - start:
+                    raise RuntimeError(f"worker returned {type(out).__name__} for a chunk of "
+                                       f"{stop - start} grasps")
+            except Exception as exc:  # noqa: BLE001 - the whole chunk failed
+                if stop - start > 1 and not isinstance(exc, cf.BrokenExecutor):
+                    retry.append((start, stop))
+                else:
+                    fail(start, stop, _describe(exc))
+                continue
+            results[start:stop] = out
+            if bar is not None:
+                bar.update(stop - start)
+
+    queue = [(s, min(s + chunksize, n)) for s in starts]
+    queue.reverse()
+    try:
+        while queue or pending or retry:
+            if retry:  # one grasp per task, so that only the guilty grasp fails
+                for start, stop in retry:
+                    queue.extend((i, i + 1) for i in range(stop - 1, start - 1, -1))
+                retry.clear()
+            while queue and len(pending) < limit:
+                submit(*queue.pop())
+            if pending:
+                done, _ = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
+                collect(done)
+    except BaseException:
+        for future in pending:
+            future.cancel()
+        raise
+    return results
+
+
+# ------------------------------------------------------------------ rows
+def _rows(results, expected):
+    names = {}
+    for values, _ in results:
+        if values is not None:
+            for key in values:
+                names.setdefault(key, None)
+    if not names and expected:  # nothing succeeded: the names the evaluator would give
+        for m in expected:
+            if isinstance(m, str):
+                names.setdefault(m, None)
+    names.pop("index", None)
+    names.pop("error", None)
+    names = list(names)
+    nan = math.nan
+    rows = []
+    for i, (values, error) in enumerate(results):
+        row = {"index": i}
+        if values is None:
+            row.update((k, nan) for k in names)
+        else:
+            row.update((k, values.get(k, nan)) for k in names)
+        row["error"] = error
+        rows.append(row)
+    return rows
+
+
+def _column_order(rows):
+    keys = {"index": None}
+    for r in rows:
+        for k in r:
+            keys.setdefault(k, None)
+    keys.pop("error", None)
+    keys["error"] = None
+    return list(keys)
+
+
+# ------------------------------------------------------------------ progress
+def _progress_bar(total):
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        return _CounterLine(total)
+    return tqdm(total=total, desc="evaluate_many", unit="grasp", file=sys.stderr,
+                dynamic_ncols=True, smoothing=0.1)
+
+
+class _CounterLine:
+    """The progress bar when tqdm is not installed: "evaluate_many: i/n grasps" on stderr."""
+
+    def __init__(self, total):
+        self.total, self.n, self._last = total, 0, 0.0
+        self._write()
+
+    def update(self, k):
+        self.n += k
+        now = time.monotonic()
+        if now - self._last > 0.5 or self.n >= self.total:
+            self._write()
+
+    def _write(self):
+        self._last = time.monotonic()
+        try:
+            sys.stderr.write(f"\revaluate_many: {self.n}/{self.total} grasps")
+            sys.stderr.flush()
+        except (AttributeError, ValueError, OSError):
+            pass
+
+    def close(self):
+        try:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+        except (AttributeError, ValueError, OSError):
+            pass
