@@ -2,9 +2,11 @@
 
 Prints, for a 7-row × 33-column LP (the margin LP of 4 hard contacts with 8
 edges in 3D) and a small SOCP (the same grasp with exact cones), the median
-time per solve of every installed backend, the part spent outside the
-solver (translation and result assembly), and the same program solved
-through a fresh cvxpy problem.
+time per solve of every installed backend, the time inside the solver's own
+calls, the translation time measured inside the backend (`build_time`:
+building the solver's input and the `Solution`), the difference total −
+solver (translation plus dispatch, noisy when the solver's own time varies),
+and the same program solved through a fresh cvxpy problem.
 
     python -m benchmarks.solver_micro [--repeat 200] [--scaling]
 """
@@ -118,7 +120,7 @@ def main(argv=None):
                 continue
             outside = total - solve
             rows.append((name, f"{total * 1e6:.0f}", f"{solve * 1e6:.0f}",
-                         f"{outside * 1e6:.1f}", f"{100 * outside / total:.0f}%",
+                         f"{build * 1e6:.1f}", f"{outside * 1e6:.1f}",
                          f"{sol.status}, obj {sol.objective:.6f}"))
         for solver in ("CLARABEL", "HIGHS", "SCS"):
             import cvxpy
@@ -133,8 +135,8 @@ def main(argv=None):
                              "problem built and compiled every call"))
         rows.sort(key=lambda r: float(r[1]) if r[1] != "—" else float("inf"))
         print(f"### {label}: {program}\n")
-        print(markdown_table(("backend", "median µs/solve", "in solver µs", "outside µs",
-                              "outside share", "answer"), rows))
+        print(markdown_table(("backend", "median µs/solve", "in solver µs", "translation µs",
+                              "total − solver µs", "answer"), rows))
         print()
     if args.scaling:
         names = [n for n in ("clarabel", "highs", "qpsolvers:daqp", "scs", "osqp")
