@@ -329,8 +329,14 @@ def _finger_lower_bound(candidates, d_w):
     return int(np.ceil((d_w + 1) / s))
 
 
-def _milp(system, margin, max_fingers, time_limit):
-    """The exact minimum (DESIGN.md): binary zᵢ, W λᵏ = ε v_k, 0 ≤ λᵏⱼ ≤ z_owner(j)."""
+def milp_program(system, margin, max_fingers=None):
+    """The exact minimum of DESIGN.md as a MILP over x = (λ⁰ … λ^(d_w), z).
+
+    minimise Σ zᵢ subject to W λᵏ = ε v_k (v_k the d_w + 1 simplex
+    vertices), 0 ≤ λᵏⱼ ≤ z_owner(j), zᵢ ∈ {0, 1}, Σ zᵢ ≥ the finger lower
+    bound (and ≤ max_fingers). Returns ``(program, K·N)``, the second the
+    index of the first z.
+    """
     basis, W = system.lp()
     d_w, N = W.shape
     k = len(system.candidates)
@@ -351,12 +357,16 @@ def _milp(system, margin, max_fingers, time_limit):
     cones = [Zero(K * d_w), NonNeg(A.shape[0] - K * d_w)]
     q = np.concatenate([np.zeros(K * N), np.ones(k)])
     integer = np.arange(K * N, n_var)
-    program = ConicProgram(q, A, b, cones, integer=integer)
+    return ConicProgram(q, A, b, cones, integer=integer), K * N
+
+
+def _milp(system, margin, max_fingers, time_limit):
+    program, first_z = milp_program(system, margin, max_fingers)
     options = {} if time_limit is None else {"time_limit": float(time_limit)}
     sol = solvers.solve(program, system.solver, **options)
     if sol.x is None:
         return np.zeros(0, dtype=int), sol, False
-    z = sol.x[K * N:]
+    z = sol.x[first_z:]
     optimal = bool(sol.status is solvers.Status.OPTIMAL and sol.extras.get("optimal", True))
     return np.flatnonzero(z > 0.5), sol, optimal
 
