@@ -6,7 +6,9 @@ null-space fast path), prints the median time per call of:
 
 - ``force_closure`` (validation, wrench matrix, program build, solve,
   certificate check),
-- the bare solver call inside it (`Solution.solve_time`),
+- the bare solver call inside it (`Solution.solve_time`; with Clarabel the
+  grasps of one structure share a pooled solver, so this is Clarabel's data
+  update and solve, its setup being paid once per structure),
 - the same test written directly as a fresh cvxpy problem and solved with
   the same solver.
 

@@ -10,16 +10,19 @@ why.
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 
 import numpy as np
+from scipy.linalg.lapack import dgesdd as _gesdd
 
 import solvers
 
 from .certificates import Certificate, check_internal_force, check_unresisted, cone_slacks
 from .cones import cone_basis, check_cone
 from .contacts import ContactSet
-from .programs import equilibrium_program, margin_program, separating_program
+from .programs import (equilibrium_program, margin_program, margin_structure, margin_values,
+                       separating_program)
 from .results import ClosureResult, EquilibriumResult
 from .wrenches import basis_wrenches, reference
 
@@ -45,7 +48,7 @@ def _setup(contacts, cone, center, scale):
 
 def _check_tol(tol):
     tol = float(tol)
-    if not np.isfinite(tol) or tol < 0:
+    if not math.isfinite(tol) or tol < 0:
         raise ValueError(f"tol must be a finite number >= 0, got {tol!r}")
     return tol
 
@@ -53,6 +56,9 @@ def _check_tol(tol):
 def contact_forces(contacts, basis, weights):
     """Per-contact forces (k, d) and torsional moments (k,) from basis weights."""
     k, d = len(contacts), contacts.dim
+    r = basis.block
+    if r:
+        return (weights.reshape(k, 1, r) @ basis.forces.reshape(k, r, d)).reshape(k, d), np.zeros(k)
     weighted = weights[:, None] * basis.forces
     r = basis.size // k if k else 0
     if (r and basis.size == r * k and not basis.moments.any()
@@ -64,9 +70,16 @@ def contact_forces(contacts, basis, weights):
     return forces, torsion
 
 
+def _singular_values(W):
+    """Singular values of W, descending (LAPACK's gesdd without numpy's wrapper)."""
+    A = W if W.flags.f_contiguous else W.T
+    _, sigma, _, info = _gesdd(A, compute_uv=0)
+    return sigma if info == 0 else np.linalg.svd(W, compute_uv=False)
+
+
 def _rank(W):
     d_w, N = W.shape
-    sigma = np.linalg.svd(W, compute_uv=False) if N else np.zeros(0)
+    sigma = _singular_values(W) if N else np.zeros(0)
     if sigma.size < d_w:
         sigma = np.concatenate([sigma, np.zeros(d_w - sigma.size)])
     top = sigma[0] if sigma.size else 0.0
@@ -150,9 +163,21 @@ def closure_of_matrix(contacts, basis, W, c, rho, cone, solver, tol, options):
         return _nullspace_closure(contacts, basis, W, sigma_min, rank_tol, common)
     if "solver_tol" in options:
         options["tol"] = options.pop("solver_tol")
-    program = margin_program(W, basis)
+    kind = solvers.ProgramClass.LP if basis.is_polyhedral else solvers.ProgramClass.SOCP
+    order = _backend_order(kind, solver)
     reasons = []
-    for name in _backend_order(program.kind, solver):
+    try:
+        sol = _pooled_margin(W, basis, order[0], options)
+    except solvers.SolverError as exc:
+        sol, reasons = None, [f"{order[0]} (reused solver): {exc}"]
+    if sol is not None:
+        result, why = _interpret_margin(contacts, basis, W, sol, sigma_min, rank_tol, common,
+                                        options)
+        if result is not None:
+            return result
+        reasons.append(f"{order[0]} (reused solver): {why}")
+    program = margin_program(W, basis)
+    for name in order:
         sol = solvers.solve(program, name, **options)
         result, why = _interpret_margin(contacts, basis, W, sol, sigma_min, rank_tol, common,
                                         options)
@@ -160,6 +185,52 @@ def closure_of_matrix(contacts, basis, W, c, rho, cone, solver, tol, options):
             return result
         reasons.append(f"{name}: {why}")
     raise CertificateError("no backend gave a checkable force-closure answer: " + "; ".join(reasons))
+
+
+#: Settings of the pooled solvers, per backend. The margin program's columns
+#: are normalised (unit normal forces, torques over ρ), so equilibration is
+#: off, which also makes a reused solver's answer the same, to the last bit,
+#: as a fresh one's with these settings whatever grasp it was made for;
+#: presolve is off so that Clarabel accepts data updates; iterative
+#: refinement is off, which costs no accuracy on these programs (measured on
+#: 6000 random grasps against a solve at 1e-11) and detects infeasibility
+#: more reliably. Tolerances are Clarabel's defaults (or the user's).
+REUSE_SETTINGS = {"clarabel": {"presolve_enable": False, "equilibrate_enable": False,
+                               "iterative_refinement_enable": False}}
+#: larger margin programs get a fresh solver every time
+REUSE_MAX_COLUMNS = 1000
+_POOL = solvers.PreparedPool(size=16, per_key=2)
+
+
+def _pooled_margin(W, basis, name, options):
+    """The margin program solved by a pooled solver of its structure, or None.
+
+    Grasps with the same `margin_structure` (same dimension, cone models
+    and contact count) share one prepared solver per thread, given only
+    the new nonzeros of A, which saves Clarabel's setup and symbolic
+    factorisation. None when `name` has no `REUSE_SETTINGS`, the program
+    is large, or the options cannot be part of a key.
+    """
+    settings = REUSE_SETTINGS.get(name)
+    if settings is None or W.shape[1] > REUSE_MAX_COLUMNS:
+        return None
+    given = ()
+    if options:
+        try:
+            given = tuple(sorted(options.items()))
+            hash(given)
+        except TypeError:
+            return None
+        settings = {**settings, **options}
+    key = (name, margin_structure(W, basis), given)
+    prepared = _POOL.take(key)
+    if prepared is None:
+        prepared = solvers.prepare(margin_program(W, basis), name, **settings)
+        sol = prepared.solve()
+    else:
+        sol = prepared.solve(A=margin_values(W, basis))
+    _POOL.give(key, prepared)
+    return sol
 
 
 def _interpret_margin(contacts, basis, W, sol, sigma_min, rank_tol, common, options):

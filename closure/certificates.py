@@ -16,6 +16,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -61,6 +62,10 @@ class Certificate:
 def cone_slacks(values, basis: ConeBasis):
     """Per cone: value itself for generators, v₀ − ‖v₁:‖ for each SOC block."""
     n0 = basis.n_nonneg
+    r = basis.block
+    if r and not n0 and basis.soc_sizes == (r,) * (basis.size // r):
+        v = values.reshape(-1, r)
+        return v[:, 0] - np.sqrt((v[:, 1:] * v[:, 1:]).sum(axis=1))
     out = [values[:n0]]
     if basis.soc_sizes:
         sizes = np.asarray(basis.soc_sizes)
@@ -73,7 +78,8 @@ def cone_slacks(values, basis: ConeBasis):
 
 def check_internal_force(W, basis, weights, sigma_min, rank_tol):
     """A closed certificate for `weights`, or None with the reason it fails."""
-    if weights is None or weights.shape != (W.shape[1],) or not np.isfinite(weights).all():
+    if (weights is None or weights.shape != (W.shape[1],)
+            or not (math.isfinite(weights @ weights) or np.isfinite(weights).all())):
         return None, "no finite weights"
     if sigma_min <= rank_tol:
         return None, f"wrench matrix rank deficient (sigma_min={sigma_min:.3g})"

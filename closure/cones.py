@@ -20,10 +20,11 @@ n ± μt, so "exact" and polyhedral are the same LP there.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
-from .contacts import FRICTIONLESS, SOFT, ContactSet
+from .contacts import FRICTIONLESS, HARD, SOFT, ContactSet
 
 
 def check_cone(cone):
@@ -58,6 +59,10 @@ class ConeBasis:
     soc_sizes : tuple of int
         Sizes of the second-order blocks that follow, in order.
     cone : 'exact' or int
+    block : int
+        r > 0 when contact i owns exactly the columns i·r … i·r + r − 1 and
+        none carries a moment; 0 when the columns are not known to be laid
+        out so.
     """
 
     forces: np.ndarray
@@ -67,6 +72,7 @@ class ConeBasis:
     n_nonneg: int
     soc_sizes: tuple
     cone: object
+    block: int = 0
 
     @property
     def size(self):
@@ -78,12 +84,47 @@ class ConeBasis:
         return not self.soc_sizes
 
 
+_HARD_BYTE = np.int8(HARD).tobytes()
+
+
+@lru_cache(maxsize=64)
+def _ring(m):
+    """(m, 2) read-only rows (cos θ_j, sin θ_j), θ_j = 2πj/m."""
+    theta = 2.0 * np.pi * np.arange(m) / m
+    ring = np.stack([np.cos(theta), np.sin(theta)], axis=1)
+    ring.flags.writeable = False
+    return ring
+
+
+@lru_cache(maxsize=256)
+def _layout(k, r):
+    """Read-only owner (k·r,), zero moments and the normal flags of every r-th column."""
+    owner = np.repeat(np.arange(k), r)
+    zeros = np.zeros(k * r)
+    normal = np.zeros(k * r, dtype=bool)
+    normal[::r] = True
+    all_normal = np.ones(k * r, dtype=bool)
+    for arr in (owner, zeros, normal, all_normal):
+        arr.flags.writeable = False
+    return owner, zeros, normal, all_normal
+
+
 def _polyhedral_edges(normals, tangents, mu, m):
     """(k, m, 3) inscribed edges n + μ (cos θ_j u + sin θ_j v)."""
-    theta = 2.0 * np.pi * np.arange(m) / m
-    u, v = tangents[:, 0, :], tangents[:, 1, :]
-    ring = np.cos(theta)[None, :, None] * u[:, None, :] + np.sin(theta)[None, :, None] * v[:, None, :]
-    return normals[:, None, :] + mu[:, None, None] * ring
+    return normals[:, None, :] + mu[:, None, None] * (_ring(m) @ tangents)
+
+
+def _hard_basis(n, mu, tangents, k, cone):
+    """`cone_basis` of k ≥ 1 hard contacts with μ > 0 in space."""
+    if cone == "exact":
+        owner, zeros, normal, _ = _layout(k, 3)
+        cols = np.empty((k, 3, 3))
+        cols[:, 0] = n
+        cols[:, 1:] = mu[:, None, None] * tangents
+        return ConeBasis(cols.reshape(3 * k, 3), zeros, owner, normal, 0, (3,) * k, cone, 3)
+    owner, zeros, _, all_normal = _layout(k, cone)
+    cols = _polyhedral_edges(n, tangents, mu, cone).reshape(-1, 3)
+    return ConeBasis(cols, zeros, owner, all_normal, k * cone, (), cone, cone)
 
 
 def cone_basis(contacts: ContactSet, cone="exact") -> ConeBasis:
@@ -91,6 +132,9 @@ def cone_basis(contacts: ContactSet, cone="exact") -> ConeBasis:
     cone = check_cone(cone)
     k, d = len(contacts), contacts.dim
     n, mu, gamma, model = contacts.normals, contacts.friction, contacts.torsion, contacts.model
+    if (d == 3 and k and model.dtype == np.int8 and model.tobytes() == _HARD_BYTE * k
+            and mu.min() > 0):
+        return _hard_basis(n, mu, contacts.tangent_frame(), k, cone)
     frictional = ((model != FRICTIONLESS) & (mu > 0)) | ((model == SOFT) & (gamma > 0))
     lone = np.flatnonzero(~frictional)
     idx = np.flatnonzero(frictional)

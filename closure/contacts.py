@@ -224,17 +224,15 @@ class ContactSet:
         n = self.normals
         if self.dim == 2:
             return np.stack([-n[:, 1], n[:, 0]], axis=1)
-        x, y, z = n[:, 0], n[:, 1], n[:, 2]
-        s = np.where(z >= 0.0, 1.0, -1.0)
-        a = -1.0 / (s + z)
-        b = x * y * a
+        s = np.where(n[:, 2] >= 0.0, 1.0, -1.0)
+        w = n * (-1.0 / (s + n[:, 2]))[:, None]
+        w[:, 2] = -1.0
+        # with w = (a n_x, a n_y, −1): u = e_x + s n_x w, v = s e_y + n_y w
         frame = np.empty((n.shape[0], 2, 3))
-        frame[:, 0, 0] = 1.0 + s * x * x * a
-        frame[:, 0, 1] = s * b
-        frame[:, 0, 2] = -s * x
-        frame[:, 1, 0] = b
-        frame[:, 1, 1] = s + y * y * a
-        frame[:, 1, 2] = -y
+        frame[:, 0] = (s * n[:, 0])[:, None] * w
+        frame[:, 0, 0] += 1.0
+        frame[:, 1] = n[:, 1, None] * w
+        frame[:, 1, 1] += s
         return frame
 
     def __repr__(self):

@@ -39,15 +39,31 @@ def margin_program(W, basis: ConeBasis) -> ConicProgram:
     s* ≤ 0 (Gᵢᵀu = yᵢ − s* e₁ ∈ Kᵢ*).
     """
     d_w, N = W.shape
-    indices, indptr, tail, b, q, cones = _margin_pattern(d_w, basis.normal.tobytes(),
-                                                         basis.n_nonneg, basis.soc_sizes)
-    vals = np.empty((N, d_w + 2))
+    indices, indptr, _, b, q, cones = _margin_pattern(*margin_structure(W, basis))
+    A = sp.csc_matrix((margin_values(W, basis), indices.copy(), indptr.copy()),
+                      shape=(d_w + 1 + N, N + 1))
+    return ConicProgram._trusted(q.copy(), A, b.copy(), cones)
+
+
+def margin_structure(W, basis: ConeBasis):
+    """A hashable key of everything of the margin program but the numbers of W.
+
+    Two grasps with equal keys give programs of the same sparsity pattern,
+    q, b and cones, differing only in `margin_values`.
+    """
+    return W.shape[0], basis.normal.tobytes(), basis.n_nonneg, basis.soc_sizes
+
+
+def margin_values(W, basis: ConeBasis):
+    """The CSC nonzeros of the margin program's A, in the order of its pattern."""
+    d_w, N = W.shape
+    data = np.empty(N * (d_w + 2) + int(np.count_nonzero(basis.normal)))
+    vals = data[:N * (d_w + 2)].reshape(N, d_w + 2)
     vals[:, :d_w] = W.T
     vals[:, d_w] = basis.normal
     vals[:, d_w + 1] = -1.0
-    data = np.concatenate([vals.ravel(), tail])
-    A = sp.csc_matrix((data, indices.copy(), indptr.copy()), shape=(d_w + 1 + N, N + 1))
-    return ConicProgram._trusted(q.copy(), A, b.copy(), cones)
+    data[N * (d_w + 2):] = 1.0
+    return data
 
 
 @lru_cache(maxsize=128)
@@ -122,13 +138,25 @@ def equilibrium_program(W, basis: ConeBasis, wrench, objective="feasible",
     b[:d_w] = -wrench
     P = None
     if objective == "sum_squares":
-        d = basis.forces.shape[1]
-        frows = (basis.owner[:, None] * d + np.arange(d)[None, :]).ravel()
-        cols = np.repeat(np.arange(N), d)
-        F = sp.csc_matrix((basis.forces.ravel(), (frows, cols)), shape=(k * d, N))
-        P = sp.csc_matrix(2.0 * (F.T @ F))
-        P.sort_indices()
+        P = _sum_squares_hessian(basis.forces, basis.owner, k)
     return ConicProgram._trusted(q, A, b, cones, P=P)
+
+
+def _sum_squares_hessian(forces, owner, k):
+    """P = 2 FᵀF of Σᵢ ‖fᵢ‖², fᵢ = Σ_{j of contact i} x_j f_j, in CSC.
+
+    P_jl = 2 f_j · f_l for columns of one contact, else 0. The pattern is the
+    structural one (every pair of one contact's columns, zeros kept), so
+    grasps with the same contacts and cones give the same pattern whatever
+    the numbers, as `solvers.prepare` re-solves need.
+    """
+    N = owner.size
+    incidence = sp.csc_matrix((np.ones(N), (owner, np.arange(N))), shape=(k, N))
+    same = (incidence.T @ incidence).tocsc()
+    same.sort_indices()
+    cols = np.repeat(np.arange(N), np.diff(same.indptr))
+    values = 2.0 * np.einsum("ij,ij->i", forces[same.indices], forces[cols])
+    return sp.csc_matrix((values, same.indices, same.indptr), shape=(N, N))
 
 
 def separating_program(W, basis: ConeBasis) -> ConicProgram:
@@ -144,4 +172,4 @@ def separating_program(W, basis: ConeBasis) -> ConicProgram:
     return ConicProgram(q, A, b, cone_list(basis) + [NonNeg(2 * d_w)])
 
 
-__all__ = ["margin_program", "equilibrium_program", "separating_program", "cone_list", "solvers"]
+__all__ = ["margin_program", "margin_structure", "margin_values", "equilibrium_program", "separating_program", "cone_list", "solvers"]

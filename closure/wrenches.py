@@ -73,9 +73,27 @@ def wrenches(points, forces, center, scale, moments=None, axes=None):
     return np.vstack([forces.T, torque.T / scale])
 
 
+#: entries (row, column) of the 3 × 6 map f ↦ (f, r × f / ρ) that hold ±r_j / ρ
+_SKEW_AT = (np.array([1, 2, 0, 2, 0, 1]), np.array([3, 3, 4, 4, 5, 5]))
+_SKEW_OF = np.array([2, 1, 2, 0, 1, 0])
+_SKEW_SIGN = np.array([-1.0, 1.0, 1.0, -1.0, -1.0, 1.0])
+_FORCE_PART = np.eye(3, 6)
+
+
+def _block_wrenches(points, forces, center, scale, r):
+    """`wrenches` of 3D forces when contact i owns the r columns from i·r (no moments)."""
+    k = points.shape[0]
+    maps = np.empty((k, 3, 6))
+    maps[:] = _FORCE_PART
+    maps[:, _SKEW_AT[0], _SKEW_AT[1]] = ((points - center) / scale)[:, _SKEW_OF] * _SKEW_SIGN
+    return (forces.reshape(k, r, 3) @ maps).reshape(k * r, 6).T
+
+
 def basis_wrenches(contacts: ContactSet, basis: ConeBasis, center, scale):
     """The (d_w, N) wrench matrix of a cone basis's columns."""
     owner = basis.owner
+    if basis.block and contacts.dim == 3:
+        return _block_wrenches(contacts.points, basis.forces, center, scale, basis.block)
     if contacts.dim == 2:
         return wrenches(contacts.points[owner], basis.forces, center, scale)
     return wrenches(contacts.points[owner], basis.forces, center, scale,

@@ -9,7 +9,7 @@
 This package knows nothing about grasps; `closure` imports it, never the reverse.
 """
 
-from .backend import Backend, PreparedSolver
+from .backend import Backend, PreparedPool, PreparedSolver
 from .errors import SolverError
 from .program import SOC, ConicProgram, NonNeg, ProgramClass, Zero
 from .registry import (available_backends, backends_for, default_backend, get_backend,
@@ -20,5 +20,5 @@ __all__ = [
     "ConicProgram", "Zero", "NonNeg", "SOC", "ProgramClass",
     "Solution", "Status", "SolverError",
     "solve", "prepare", "available_backends", "backends_for", "default_backend", "get_backend",
-    "Backend", "PreparedSolver",
+    "Backend", "PreparedSolver", "PreparedPool",
 ]

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import threading
+from collections import OrderedDict
 from time import perf_counter
 
 import numpy as np
@@ -70,6 +73,52 @@ class PreparedSolver:
 
     def __repr__(self):
         return f"<prepared {self.program!r} on {self.backend.name} (reuses={self.reuses})>"
+
+
+class PreparedPool:
+    """Idle prepared solvers by key, each lent to one caller at a time.
+
+    `take` removes an idle solver for a key (None when there is none) and
+    `give` puts it back after use, so two threads never use one solver at
+    once. A process forked from this one starts with an empty pool. At most
+    `size` keys are kept (the least recently given is dropped first), with
+    up to `per_key` idle solvers each.
+    """
+
+    def __init__(self, size=16, per_key=2):
+        self.size, self.per_key = int(size), int(per_key)
+        self._reset()
+        if hasattr(os, "register_at_fork"):
+            os.register_at_fork(after_in_child=self._reset)
+
+    def _reset(self):
+        self._lock = threading.Lock()
+        self._idle = OrderedDict()
+
+    def take(self, key):
+        """An idle solver for `key`, now owned by the caller, or None."""
+        with self._lock:
+            stack = self._idle.get(key)
+            return stack.pop() if stack else None
+
+    def give(self, key, prepared):
+        """Return a solver taken (or prepared) for `key` once its caller is done with it."""
+        with self._lock:
+            stack = self._idle.pop(key, None) or []
+            if len(stack) < self.per_key:
+                stack.append(prepared)
+            self._idle[key] = stack
+            while len(self._idle) > self.size:
+                self._idle.popitem(last=False)
+
+    def clear(self):
+        """Drop every idle solver."""
+        with self._lock:
+            self._idle.clear()
+
+    def __len__(self):
+        with self._lock:
+            return sum(len(stack) for stack in self._idle.values())
 
 
 def recession_program(program: ConicProgram) -> ConicProgram:
@@ -163,6 +212,6 @@ def finite_or_none(v, size):
     return arr
 
 
-__all__ = ["Backend", "PreparedSolver", "objective_of", "recession_program",
+__all__ = ["Backend", "PreparedSolver", "PreparedPool", "objective_of", "recession_program",
            "empty_program_answer", "farkas_certificate", "unbounded_ray", "finite_or_none",
            "Solution", "Status", "SolverError", "ProgramClass", "perf_counter"]

@@ -6,6 +6,7 @@ list and the upper triangle of P; duals come back in the common convention.
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 
 import clarabel
@@ -15,7 +16,7 @@ import scipy.sparse as sp
 from .backend import Backend, PreparedSolver, finite_or_none, perf_counter
 from .errors import SolverError
 from .options import native_options
-from .program import SOC, NonNeg, ProgramClass, Zero
+from .program import SOC, NonNeg, ProgramClass, Zero, _dense_vector
 from .solution import Solution, Status
 
 _S = clarabel.SolverStatus
@@ -85,7 +86,7 @@ def _solution(program, result, build_time, solve_time):
 
 def _vector(values, size):
     arr = np.array(values, dtype=float)
-    if arr.shape != (size,) or not np.isfinite(arr).all():
+    if arr.shape != (size,) or not math.isfinite(arr @ arr):
         return finite_or_none(arr, size)
     return arr
 
@@ -121,7 +122,9 @@ class ClarabelPrepared(PreparedSolver):
     """Keeps one Clarabel solver and updates its data in place (Clarabel's `update`).
 
     Falls back to a new solver when Clarabel refuses updates (after presolve
-    removed rows, or with chordal decomposition).
+    removed rows, or with chordal decomposition). New data given as numpy
+    vectors (q, b, and A as its CSC nonzeros) go to Clarabel without a new
+    sparse matrix being built: `program` is brought up to date when read.
     """
 
     reuses = True
@@ -131,37 +134,65 @@ class ClarabelPrepared(PreparedSolver):
         self._settings = _settings(options)
         self._solver = self._new_solver()
 
+    @property
+    def program(self):
+        if self._pending:
+            self._program = self._program.with_data(**self._pending)
+            self._pending = {}
+        return self._program
+
+    @program.setter
+    def program(self, value):
+        self._program, self._pending = value, {}
+
     def _new_solver(self):
         P, cones = _inputs(self.program)
         p = self.program
         return clarabel.DefaultSolver(P, p.q, p.A, p.b, cones, self._settings)
 
+    def _vector_update(self, q, A, b):
+        """Validated copies of new q, b and A's CSC nonzeros, or None unless all are vectors."""
+        p = self._program
+        out = {}
+        for key, value, size in (("q", q, p.n), ("b", b, p.m), ("A", A, p.A.nnz)):
+            if value is None:
+                continue
+            if not isinstance(value, np.ndarray) or value.ndim != 1:
+                return None
+            if (value.dtype != np.float64 or value.shape[0] != size
+                    or not math.isfinite(value @ value)):
+                value = _dense_vector(value, key, size)
+            out[key] = np.array(value, dtype=float)
+        return out
+
     def solve(self, q=None, A=None, b=None, P=None):
         t0 = perf_counter()
         update = {}
         if q is not None or A is not None or b is not None or P is not None:
-            new = self.program.with_data(q=q, A=A, b=b, P=P)
-            if q is not None:
-                update["q"] = new.q
-            if b is not None:
-                update["b"] = new.b
-            if A is not None:
-                update["A"] = new.A.data
-            if P is not None:
-                update["P"] = new.P_triu.data
-            self.program = new
+            update = self._vector_update(q, A, b) if P is None else None
+            if update is None:
+                new = self.program.with_data(q=q, A=A, b=b, P=P)
+                update = {k: v for k, v in (("q", new.q if q is not None else None),
+                                            ("b", new.b if b is not None else None),
+                                            ("A", new.A.data if A is not None else None),
+                                            ("P", new.P_triu.data if P is not None else None))
+                          if v is not None}
+                self.program = new
+            else:
+                self._pending.update(update)
         t1 = perf_counter()
         try:
             if update:
                 if self._solver.is_data_update_allowed():
-                    self._solver.update(**update)
+                    # Clarabel converts a list several times faster than a numpy array
+                    self._solver.update(**{k: v.tolist() for k, v in update.items()})
                 else:
                     self._solver = self._new_solver()
             result = self._solver.solve()
         except Exception as exc:
             raise SolverError(f"Clarabel failed: {exc}", "clarabel") from exc
         t2 = perf_counter()
-        sol = _solution(self.program, result, 0.0, t2 - t1)
+        sol = _solution(self._program, result, 0.0, t2 - t1)
         return _with_build(sol, (t1 - t0) + (perf_counter() - t2))
 
 

@@ -642,3 +642,71 @@ def test_prepare_milp_new_costs(name):
     s = prep.solve(q=-values)
     check_optimum(name, new, s)
     _same(name, s, _fresh(name, new.program), new)
+
+
+def test_clarabel_prepared_vector_update_keeps_program_current():
+    # New q, b and A nonzeros given as numpy vectors skip the sparse rebuild; the
+    # prepared program still reports them when read, and bad vectors are refused.
+    c0 = pb.random_case("LP", 0)
+    prep = solvers.prepare(c0.program, "clarabel")
+    cv = pb.refresh(c0, 4, "all")
+    values = cv.program.A.data.copy()
+    s = prep.solve(q=cv.program.q.copy(), b=cv.program.b.copy(), A=values)
+    check_optimum("clarabel", cv, s)
+    values[:] = 0.0  # the caller's array is not kept
+    assert np.array_equal(prep.program.A.data, cv.program.A.data)
+    assert np.array_equal(prep.program.q, cv.program.q)
+    assert np.array_equal(prep.program.A.indices, c0.program.A.indices)
+    with pytest.raises(ValueError, match="A"):
+        prep.solve(A=np.full(cv.program.A.nnz, np.nan))
+    with pytest.raises(ValueError, match="A"):
+        prep.solve(A=np.ones(cv.program.A.nnz + 1))
+
+
+# ---------------------------------------------------------------------------
+# PreparedPool: idle prepared solvers lent to one caller at a time
+# ---------------------------------------------------------------------------
+
+
+def test_prepared_pool_lends_each_solver_once():
+    pool = solvers.PreparedPool(size=2, per_key=2)
+    a, b, c = object(), object(), object()
+    assert pool.take("k") is None
+    pool.give("k", a)
+    pool.give("k", b)
+    pool.give("k", c)  # over per_key: dropped
+    assert len(pool) == 2
+    first, second = pool.take("k"), pool.take("k")
+    assert {id(first), id(second)} == {id(a), id(b)}
+    assert pool.take("k") is None and len(pool) == 0
+
+
+def test_prepared_pool_drops_least_recent_keys():
+    pool = solvers.PreparedPool(size=2, per_key=1)
+    pool.give("a", 1)
+    pool.give("b", 2)
+    pool.give("a", 3)  # "a" is full; it becomes the most recent key
+    pool.give("c", 4)  # over size: "b" goes
+    assert pool.take("b") is None
+    assert pool.take("a") == 1 and pool.take("c") == 4
+    pool.give("a", 5)
+    pool.clear()
+    assert len(pool) == 0 and pool.take("a") is None
+
+
+def test_prepared_pool_is_empty_in_a_forked_child():
+    import os
+
+    if not hasattr(os, "fork"):
+        pytest.skip("no fork on this platform")
+    pool = solvers.PreparedPool()
+    pool.give("k", "solver")
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # pragma: no cover - runs in the child
+        os.write(w, b"1" if len(pool) == 0 and pool.take("k") is None else b"0")
+        os._exit(0)
+    os.close(w)
+    assert os.read(r, 1) == b"1"
+    os.waitpid(pid, 0)
+    assert pool.take("k") == "solver"

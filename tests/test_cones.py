@@ -155,3 +155,48 @@ def test_mixed_models_polyhedral_owner_grouping():
     assert list(counts) == [12, 1, 6]
     # every column's force has unit normal component along its owner's normal
     assert np.allclose(np.einsum("ij,ij->i", b.forces, cs.normals[b.owner]), 1.0)
+
+
+# ------------------------------------------------- hard contacts in blocks
+@pytest.mark.parametrize("cone", [3, 8, "exact"])
+def test_hard_contacts_basis_is_in_contact_blocks(cone):
+    # Every contact hard with μ > 0: contact i owns the r columns from i·r (r = m, or
+    # 3 for the exact cone), written out here from the module docstring's formulas.
+    rng = np.random.default_rng(3)
+    P, N = random_grasp(rng, 3, 5, spread=0.6)
+    mu = np.array([0.2, 0.5, 1.0, 0.3, 0.7])
+    cs = ContactSet(P, N, friction=mu)
+    basis = cone_basis(cs, cone)
+    frame = cs.tangent_frame()
+    n = cs.normals
+    if cone == "exact":
+        r = 3
+        expected = np.concatenate([[n[i], mu[i] * frame[i, 0], mu[i] * frame[i, 1]]
+                                   for i in range(5)])
+        assert basis.soc_sizes == (3,) * 5 and basis.n_nonneg == 0
+        assert np.array_equal(basis.normal, np.tile([True, False, False], 5))
+    else:
+        r = cone
+        theta = 2 * np.pi * np.arange(cone) / cone
+        expected = np.concatenate([[n[i] + mu[i] * (np.cos(t) * frame[i, 0] + np.sin(t) * frame[i, 1])
+                                    for t in theta] for i in range(5)])
+        assert basis.soc_sizes == () and basis.n_nonneg == 5 * cone and basis.normal.all()
+    assert basis.block == r
+    assert np.allclose(basis.forces, expected, atol=1e-15)
+    assert np.array_equal(basis.owner, np.repeat(np.arange(5), r))
+    assert not basis.moments.any()
+
+
+@pytest.mark.parametrize("cone", [8, "exact"])
+def test_block_wrenches_match_the_generic_formula(cone):
+    from closure.wrenches import basis_wrenches, reference, wrenches
+
+    rng = np.random.default_rng(4)
+    P, N = random_grasp(rng, 3, 4, spread=0.6)
+    cs = ContactSet(P * 3.0, N, friction=0.5)
+    basis = cone_basis(cs, cone)
+    c, rho = reference(cs)
+    W = basis_wrenches(cs, basis, c, rho)
+    expected = wrenches(cs.points[basis.owner], basis.forces, c, rho)
+    assert W.shape == expected.shape == (6, basis.size)
+    assert np.allclose(W, expected, atol=1e-14)

@@ -146,3 +146,25 @@ def test_separating_program_not_closed_and_closed():
     sol = solvers.solve(separating_program(W, basis))
     assert sol.status.is_optimal and abs(sol.objective) < 1e-7
     assert np.allclose(sol.x, 0.0, atol=1e-6)
+
+
+def test_sum_squares_hessian_pattern_is_structural():
+    # P = 2 FᵀF has exact zeros between a contact's cone axes only up to rounding, so
+    # its pattern must not depend on the numbers: every pair of one contact's columns
+    # (3 × 3 per exact hard contact here), for any grasp of the same size
+    patterns = set()
+    for seed in range(6):
+        rng = np.random.default_rng(seed)
+        p = rng.normal(size=(4, 3))
+        contacts = ContactSet(p, -p, friction=0.5)
+        basis = cone_basis(contacts, "exact")
+        c, rho = reference(contacts)
+        W = basis_wrenches(contacts, basis, c, rho)
+        P = equilibrium_program(W, basis, np.zeros(6), "sum_squares").P
+        patterns.add((P.indices.tobytes(), P.indptr.tobytes()))
+        assert P.nnz == 4 * 3 * 3
+        F = np.zeros((12, basis.size))
+        for j in range(basis.size):
+            F[3 * basis.owner[j]: 3 * basis.owner[j] + 3, j] = basis.forces[j]
+        np.testing.assert_allclose(P.toarray(), 2 * F.T @ F, atol=1e-14)
+    assert len(patterns) == 1
