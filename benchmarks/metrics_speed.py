@@ -19,7 +19,9 @@ with a check that the values agree; then the program-based metrics per grasp:
 ``margin`` (LP, 8 edges), ``task_resistance`` with the cross-polytope (12 LPs
 on one prepared solver; also the LP-free ``method="hull"``), ``min_force_for``
 gravity (LP), their exact-cone SOCP versions, and ``evaluate`` with the
-default metrics.
+default metrics; then two alternatives to the 12 gauge LPs of task_resistance:
+the same on a prepared HiGHS (warm-started dual simplex, only b changes) and
+one block program for all vertices (`block_task_program`, solve time only).
 
     python -m benchmarks.metrics_speed [--grasps 30] [--repeat 5] [--baseline-grasps N]
 """
@@ -89,6 +91,50 @@ def default_hull_q1(contacts, m=8):
     h = ConvexHull(np.vstack([np.zeros(W.shape[0]), W.T]))
     q = float((-h.equations[:, -1]).min())
     return q if q > M.ZERO_TOL else 0.0
+
+
+# ------------------------------------------------------------------ one program for all vertices
+def block_task_program(contacts, task, cone=8):
+    """max t s.t. W x_j = t v_j, Σ normal(x_j) ≤ 1, x_j ∈ K for every task vertex v_j.
+
+    The single-program alternative to task_resistance's one gauge program
+    per vertex (same value min_j 1/γ(v_j)); built directly in CSC. Variables
+    (x_1 … x_k, t); rows: k·d_w equalities, k normalisations, k·N cone rows.
+    """
+    import scipy.sparse as sp
+
+    from closure.programs import cone_list
+    from solvers import ConicProgram, NonNeg, Zero
+
+    basis = cone_basis(contacts, cone)
+    c, rho = reference(contacts)
+    W = basis_wrenches(contacts, basis, c, rho)
+    V = np.array(task, dtype=float)
+    V[:, 3:] /= rho
+    d_w, N = W.shape
+    k = V.shape[0]
+    normal = basis.normal.astype(float)
+    per = d_w + 2
+    data = np.empty((k, N, per))
+    data[:, :, :d_w] = W.T
+    data[:, :, d_w] = normal
+    data[:, :, d_w + 1] = -1.0
+    rows = np.empty((k, N, per), dtype=np.int32)
+    rows[:, :, :d_w] = np.arange(k)[:, None, None] * d_w + np.arange(d_w)
+    rows[:, :, d_w] = k * d_w + np.arange(k)[:, None]
+    rows[:, :, d_w + 1] = k * d_w + k + np.arange(k * N).reshape(k, N)
+    indptr = np.append(np.arange(0, k * N * per + 1, per), k * N * per + k * d_w)
+    m = k * (d_w + 1 + N)
+    A = sp.csc_matrix((np.concatenate([data.ravel(), -V.ravel()]),
+                       np.concatenate([rows.ravel(), np.arange(k * d_w, dtype=np.int32)]),
+                       indptr.astype(np.int32)), shape=(m, k * N + 1))
+    q = np.zeros(k * N + 1)
+    q[-1] = -1.0
+    b = np.zeros(m)
+    b[k * d_w:k * d_w + k] = 1.0
+    cones = ([Zero(k * d_w), NonNeg(k)] + cone_list(basis) * k if basis.soc_sizes
+             else [Zero(k * d_w), NonNeg(k + k * N)])
+    return ConicProgram(q, A, b, cones)
 
 
 # ------------------------------------------------------------------ timing
@@ -176,6 +222,27 @@ def main(argv=None):
     rows.append(["  of which closure.programs.equilibrium_program (build only)",
                  ms(per_grasp(build, grasps, args.repeat)), "—", ""])
 
+    # alternatives to task_resistance's 12 gauge LPs (issue 6's 0.5 ms target), same value
+    import solvers
+
+    blocks = {id(g): block_task_program(g, tasks[id(g)]) for g in grasps}
+    worst = 0.0
+    for g in grasps:
+        ref = M.task_resistance(g, tasks[id(g)], cone=8).value
+        sol = solvers.solve(blocks[id(g)], "highs")
+        if ref > 0:
+            worst = max(worst, abs(-sol.objective - ref) / ref)
+    alt = [
+        ("  task_resistance, 12 LPs on prepared HiGHS (warm-started simplex)",
+         lambda g: M.task_resistance(g, tasks[id(g)], cone=8, solver="highs"), ""),
+        ("  one block LP max t (12 blocks, 385 columns), solve only, clarabel",
+         lambda g: solvers.solve(blocks[id(g)], "clarabel"),
+         f"max rel Δ vs task_resistance {worst:.1e} (highs)"),
+        ("  one block LP max t, solve only, highs",
+         lambda g: solvers.solve(blocks[id(g)], "highs"), ""),
+    ]
+    for name, fn, note in alt:
+        rows.append([name, ms(per_grasp(fn, grasps, args.repeat)), "—", note])
     print(f"Machine: {machine()}")
     print(f"Grasps: {len(grasps)} random 3D grasps, 4 hard contacts, mu = 0.5, 8 edges; "
           f"repeat {args.repeat}\n")

@@ -588,6 +588,133 @@ def test_task_resistance_planar_by_hand():
     assert abs(M.task_resistance(cs, T + [[0.0, 0, 0]]).value - 0.4) <= 1e-7
 
 
+def hand_gauges(cs, m, T, c, rho):
+    """t_j = 1/γ(v_j) by scipy's linprog on the hand-built edge wrenches (no closure code).
+
+    γ(v) = min Σλ subject to Σ λ_e w_e = v (scaled coordinates), λ ≥ 0: every
+    edge has normal component 1. Infeasible (v outside the wrench cone): t = 0.
+    """
+    from scipy.optimize import linprog
+
+    E = np.vstack(hand_edge_wrenches(cs, m, c, rho))
+    V = np.array(T, dtype=float)
+    V[:, cs.dim:] /= rho
+    out = []
+    for v in V:
+        r = linprog(np.ones(len(E)), A_eq=E.T, b_eq=v, bounds=(0, None), method="highs")
+        out.append(1.0 / r.fun if r.status == 0 else 0.0)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("index", range(3))
+def test_task_resistance_equals_independent_per_vertex_gauges(index):
+    # every t_j against its own LP built by hand and solved by scipy, and every direct LP
+    # backend (the prepared one-solver-per-vertex path, checked in numpy) on the same value
+    import solvers
+
+    cs = closed_sphere_grasps(3)[index]
+    c, rho = hand_reference(cs)
+    T = cross_polytope(6, 3, rho) * np.array([[1.0], [0.5]]).repeat(6, axis=0)
+    hand = hand_gauges(cs, 8, T, c, rho)
+    backends = [b for b in ("clarabel", "highs", "scipy") if b in solvers.available_backends()]
+    for backend in backends:
+        got = M.task_resistance(cs, T, cone=8, solver=backend)
+        assert got.details["backend"] == backend
+        assert np.allclose(got.details["per_vertex"], hand, rtol=1e-7, atol=0)
+        assert abs(got.value - hand.min()) <= 1e-7 * hand.min()
+        lo, hi = got.details["bounds"]
+        assert lo == got.value and abs(hi - lo) <= 1e-6 * lo  # the dual bound closes the gap
+
+
+def test_task_resistance_exact_cones_every_socp_backend_and_bounds():
+    import solvers
+
+    cs = closed_sphere_grasps(1)[0]
+    rho = M.epsilon(cs).scale
+    T = cross_polytope(6, 3, rho)
+    ref = M.task_resistance(cs, T, cone="exact", solver="clarabel")
+    lo, hi = ref.details["bounds"]
+    assert lo == ref.value and abs(hi - lo) <= 1e-6 * lo
+    for backend in ("scs",):
+        if backend not in solvers.available_backends():
+            continue
+        got = M.task_resistance(cs, T, cone="exact", solver=backend)
+        assert abs(got.value - ref.value) <= 1e-4 * ref.value
+    # inscribed 8-edge cones ≤ exact ≤ circumscribed, vertex by vertex, by hand
+    c, rho_h = hand_reference(cs)
+    inner = hand_gauges(cs, 8, T, c, rho_h)
+    outer = hand_gauges(cs.with_friction(cs.friction / math.cos(math.pi / 8)), 8, T, c, rho_h)
+    per = ref.details["per_vertex"]
+    assert np.all(inner <= per * (1 + 1e-7)) and np.all(per <= outer * (1 + 1e-7))
+
+
+def test_task_resistance_retries_answers_that_fail_the_check(monkeypatch):
+    # first settings that stop Clarabel after one iteration: every answer fails the numpy
+    # check and is re-solved with Clarabel's defaults, to the same value
+    from closure.metrics import task
+
+    cs = closed_sphere_grasps(1)[0]
+    T = cross_polytope(6, 3, M.epsilon(cs).scale)
+    ref = M.task_resistance(cs, T, cone=8, solver="clarabel")
+    monkeypatch.setitem(task._FAST_OPTIONS, "clarabel", {"max_iter": 1})
+    got = M.task_resistance(cs, T, cone=8, solver="clarabel")
+    assert np.allclose(got.details["per_vertex"], ref.details["per_vertex"], rtol=1e-9)
+    assert got.details["bounds"][1] == np.inf  # re-solved vertices carry no dual bound
+
+
+def test_task_resistance_of_mixed_models_by_hull_and_row_helpers():
+    # frictionless + hard + soft contacts: the batched slack and support helpers agree with
+    # the one-vector cone_slacks and with the program max u·Wx, x ∈ K, Σ normal ≤ 1
+    import solvers
+    from closure.certificates import cone_slacks
+    from closure.metrics.base import _Grasp
+    from closure.metrics.task import _row_slacks, _support
+    from closure.programs import cone_list
+
+    rng = np.random.default_rng(5)
+    p = rng.normal(size=(5, 3))
+    p /= np.linalg.norm(p, axis=1, keepdims=True)
+    cs = ContactSet(p, -p, friction=[0.0, 0.5, 0.4, 0.6, 0.3],
+                    model=["frictionless", "hard", "soft", "hard", "soft"],
+                    torsion=[0.0, 0.0, 0.1, 0.0, 0.2])
+    for cone in ("exact", 6):
+        g = _Grasp(cs, cone)
+        basis, W = g.basis(cone)
+        X = rng.normal(size=(4, W.shape[1]))
+        assert np.allclose(_row_slacks(X, basis), [cone_slacks(x, basis) for x in X])
+        U = rng.normal(size=(3, 6))
+        h = _support(W, basis, U)
+        N = W.shape[1]
+        normal = basis.normal.astype(float)
+        import scipy.sparse as sp
+        A = sp.vstack([sp.csc_matrix(normal[None, :]), -sp.identity(N)], format="csc")
+        for u, hu in zip(U, h):
+            prog = solvers.ConicProgram(-(W.T @ u), A, np.r_[1.0, np.zeros(N)],
+                                        [solvers.NonNeg(1)] + cone_list(basis))
+            best = max(0.0, -solvers.solve(prog, "clarabel").objective)
+            assert abs(hu - best) <= 1e-6 * (1 + best)
+    # and task resistance with these models: LP equals the polar of the hull
+    T = cross_polytope(6, 3, M.epsilon(cs, cone=6).scale)
+    lp = M.task_resistance(cs, T, cone=6)
+    hull = M.task_resistance(cs, T, cone=6, method="hull")
+    assert abs(lp.value - hull.value) <= 1e-7 * max(1.0, lp.value)
+
+
+def test_origin_inside_symmetric_shortcut_agrees_with_qhull():
+    from closure.metrics import task
+
+    rng = np.random.default_rng(2)
+    A = rng.normal(size=(6, 6))
+    sym = np.vstack([A, -A])
+    assert task._origin_inside(sym)
+    flat = sym.copy()
+    flat[:, 5] = 0.0  # symmetric but not full-dimensional: 0 is on the boundary
+    assert not task._origin_inside(flat)
+    shifted = sym + 10.0  # not symmetric, origin outside: qhull decides
+    assert not task._origin_inside(shifted)
+    assert task._origin_inside(np.vstack([sym, 0.1 * A[:1]]))  # not symmetric, inside
+
+
 # ============================================================== min force
 def test_min_force_for_by_hand():
     # Antipodal square, μ = 0.5, gravity (0, −1, 0) at c = 0: the fingers must supply

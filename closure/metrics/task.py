@@ -10,7 +10,7 @@ import solvers
 from solvers import ConicProgram, Zero
 
 from ..analysis import CERT_TOL, CertificateError, _backend_order, equilibrium
-from ..certificates import check_unresisted, cone_slacks
+from ..certificates import check_unresisted
 from ..programs import cone_list
 from .base import ZERO_TOL, MetricError, Score, _Grasp
 from .hull import convex_hull
@@ -53,15 +53,9 @@ def _gauge_program(W, basis):
 
 def _gauge_answer(W, basis, v, sol):
     """t = 1/γ(v) re-checked in numpy, 0.0 with a checked infeasibility certificate, or None."""
-    scale = 1.0 + float(np.abs(v).max())
     if sol.status.is_optimal and sol.x is not None:
-        x = sol.x
-        total = float(x[basis.normal].sum())
-        residual = float(np.linalg.norm(W @ x - v))
-        slack = float(cone_slacks(x, basis).min(initial=0.0))
-        if total > 0 and residual <= 1e-6 * scale and slack >= -1e-7 * scale:
-            return 1.0 / total
-        return None
+        t, ok, _ = _check_gauges(W, basis, v[None, :], sol.x[None, :], None)
+        return float(t[0]) if ok[0] else None
     if sol.status.is_infeasible and sol.y is not None:
         # Farkas: Aᵀy = 0, bᵀy < 0, y ∈ K* ⇒ u = y[:d_w] has Wᵀu ∈ K*, u·v < 0
         cert, _ = check_unresisted(W, basis, sol.y[: W.shape[0]], 0.0, CERT_TOL)
@@ -70,8 +64,82 @@ def _gauge_answer(W, basis, v, sol):
     return None
 
 
+def _row_slacks(X, basis):
+    """`cone_slacks` of every row of X (k, N), as a (k, number of cones) array."""
+    n0 = basis.n_nonneg
+    parts = [X[:, :n0]]
+    if basis.soc_sizes:
+        sizes = np.asarray(basis.soc_sizes)
+        first = np.cumsum(sizes) - sizes
+        rest = X[:, n0:]
+        sq = np.add.reduceat(rest * rest, first, axis=1) - rest[:, first] ** 2
+        parts.append(rest[:, first] - np.sqrt(np.maximum(sq, 0.0)))
+    return np.concatenate(parts, axis=1)
+
+
+def _support(W, basis, U):
+    """h(u) = max {u·W x : x ∈ K, Σ normal forces ≤ 1} for the rows u of U (k, d_w).
+
+    The support function of the Q1 wrench space: a generator column e gives
+    w_e·u (normal component 1; a generator without a normal component and
+    w_e·u > 0 makes h infinite), an SOC block (c, a) with ‖a‖ ≤ c gives
+    g₀·u + ‖G_aᵀu‖; h is the largest of these and 0.
+    """
+    P = U @ W                                       # (k, N): w_e·u_j
+    n0 = basis.n_nonneg
+    h = np.zeros(U.shape[0])
+    if n0:
+        gen = P[:, :n0]
+        gen = np.where(basis.normal[None, :n0] | (gen <= 0), gen, np.inf)
+        h = np.maximum(h, gen.max(axis=1))
+    if basis.soc_sizes:
+        h = np.maximum(h, (-_row_slacks(-P, basis)[:, n0:]).max(axis=1))
+    return h
+
+
+def _check_gauges(W, basis, V, X, U):
+    """Numpy check of the gauge programs' answers x_j for the rows v_j of V.
+
+    x_j passes when W x_j = v_j to 1e-6·(1 + ‖v_j‖∞), its cone slacks are
+    ≥ −1e-7·(1 + ‖v_j‖∞) and Σ normal(x_j) = γ_j > 0; then t_j = 1/γ_j.
+    With dual answers u_j (rows of U, or None), the gauge's dual gives
+    γ(v_j) ≥ u_j·v_j / h(u_j) for every u_j with h(u_j) > 0 (h: `_support`),
+    so t_j ≤ h(u_j) / (u_j·v_j) =: t_j⁺ whatever the solver's accuracy.
+
+    Returns (t, ok, t_upper); t_upper is inf where there is no useful dual bound.
+    """
+    scale = 1.0 + np.abs(V).max(axis=1)
+    total = X[:, basis.normal].sum(axis=1)
+    residual = np.linalg.norm(X @ W.T - V, axis=1)
+    slack = _row_slacks(X, basis).min(axis=1, initial=0.0)
+    ok = (total > 0) & (residual <= 1e-6 * scale) & (slack >= -1e-7 * scale)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(ok, 1.0 / np.where(ok, total, 1.0), np.nan)
+        upper = np.full(V.shape[0], np.inf)
+        if U is not None:
+            uv = np.einsum("ij,ij->i", U, V)
+            h = _support(W, basis, U)
+            good = (uv > 0) & np.isfinite(h)
+            upper = np.where(good, h / np.where(good, uv, 1.0), np.inf)
+    return t, ok, upper
+
+
 def _origin_inside(T):
-    """Whether the origin is strictly inside conv(rows of T) (then t·T ⊂ GWS forces closure)."""
+    """Whether the origin is strictly inside conv(rows of T) (then t·T ⊂ GWS forces closure).
+
+    A centrally symmetric T (−v a row for every row v) of full rank has it
+    without a hull: 0 is the midpoint of v and −v, and a supporting
+    hyperplane a·x ≤ 0 through 0 would give a·x = 0 on all of T. Otherwise
+    qhull decides.
+    """
+    k, d = T.shape
+    if 2 * d <= k <= 256:
+        size = float(np.abs(T).max())
+        pair = np.abs(T[:, None, :] + T[None, :, :]).max(axis=2) <= 1e-12 * size
+        if pair.any(axis=1).all():
+            sv = np.linalg.svd(T, compute_uv=False)
+            if sv[-1] > 1e-9 * sv[0]:
+                return True
     try:
         h, _, _ = convex_hull(T)
     except MetricError:
@@ -90,10 +158,30 @@ def task_resistance(contacts, task_vertices, cone="exact", center=None, scale=No
         γ(v) = min {Σ normal forces of x : W x = v, x ∈ K}
 
     (γ, the gauge of the GWS, is one LP for polyhedral cones and one SOCP for
-    exact ones; γ(v) infeasible ⇒ t_j = 0). The programs differ only in b,
-    so one `solvers.prepare`d solver is re-used. Each optimal x is
-    re-checked in numpy (W x = v, x ∈ K), each infeasible answer through its
-    Farkas certificate u (Wᵀu ∈ K*, u·v < 0).
+    exact ones; γ(v) infeasible ⇒ t_j = 0). The programs
+
+        minimize Σ_normal x   subject to   W x = v_j,   x ∈ K
+
+    differ only in b, so one `solvers.prepare`d solver is re-used (with
+    Clarabel, without iterative refinement first). All answers are then
+    re-checked in numpy together: an optimal x_j must have W x_j = v_j
+    (to 1e-6·(1 + ‖v_j‖∞)) and cone slacks ≥ −1e-7·(1 + ‖v_j‖∞), and gives
+    t_j = 1/Σ_normal x_j, the t reached by the forces x_j/Σ_normal x_j.
+    Its dual answer u_j (the multipliers of W x = v_j) bounds t_j from
+    above, whatever the solver's accuracy, by weak duality of the gauge:
+
+        γ(v) ≥ u·v / h(u),   h(u) = max {u·W x : x ∈ K, Σ normal ≤ 1}
+             = max(0, max_generators w_e·u, max_SOC blocks g₀·u + ‖G_aᵀu‖),
+
+    so t* ≤ min_j h(u_j) / (u_j·v_j), reported in ``details["bounds"]``. An
+    answer that fails is re-solved with the backend's defaults, then by the
+    next backends; an infeasible answer counts through its Farkas
+    certificate u (Wᵀu ∈ K*, u·v < 0).
+
+    (One program for all vertices instead, max t subject to
+    W x_j = t v_j, Σ_normal x_j ≤ 1, x_j ∈ K for every j, has the same
+    value min_j t_j but is slower to solve than the 12 small programs of
+    the cross-polytope: see benchmarks/metrics_speed.py.)
 
     ``method="hull"`` (polyhedral cones) uses the polar instead, with no
     program: with the facets a_f·x ≤ β_f of the epsilon hull,
@@ -120,7 +208,10 @@ def task_resistance(contacts, task_vertices, cone="exact", center=None, scale=No
     Score
         0.0 when the grasp is not closed (if the origin is inside T, t* > 0
         already implies closure; otherwise `force_closure` decides).
-        ``details["per_vertex"]`` holds the t_j.
+        ``details["per_vertex"]`` holds the t_j (inf for a zero task
+        wrench); with ``method="lp"``, ``details["bounds"]`` is the
+        interval (t*, t*⁺) with t*⁺ = min_j h(u_j)/(u_j·v_j) the dual
+        bound above (inf when the backend returns no duals).
     """
     g = _Grasp(contacts, cone, center, scale, solver)
     return _task_resistance(g, task_vertices, method)
@@ -146,11 +237,12 @@ def _task_resistance(g, task_vertices, method="lp"):
         with np.errstate(divide="ignore"):
             ratio = np.where(proj > 0, beta[None, :] / np.where(proj > 0, proj, 1.0), np.inf)
         t[nonzero] = ratio.min(axis=1)
-        backend = "hull"
+        details = dict(method=method, backend="hull", per_vertex=t)
     else:
-        t[nonzero], backend = _gauge_values(g, V)
+        t[nonzero], backend, upper = _gauge_values(g, V)
+        details = dict(method=method, backend=backend, per_vertex=t,
+                       bounds=(float(t.min()), float(upper.min(initial=np.inf))))
     value = float(t.min())
-    details = dict(method=method, backend=backend, per_vertex=t)
     if not value > ZERO_TOL:
         return g.score(0.0, "task_resistance", **details)
     if not _origin_inside(Ts) and not g.closed:
@@ -158,28 +250,62 @@ def _task_resistance(g, task_vertices, method="lp"):
     return g.score(value, "task_resistance", **details)
 
 
+#: backend settings for the per-vertex re-solves, tried first (the answers are
+#: re-checked in numpy, and re-solved with the backend's defaults when they fail):
+#: Clarabel's iterative refinement costs ~40% of these tiny solves and changes
+#: their values by ~1e-11 (measured in benchmarks/metrics_speed.py)
+_FAST_OPTIONS = {"clarabel": {"iterative_refinement_enable": False}}
+
+
 def _gauge_values(g, V):
-    """t_j = 1/γ(v_j) for the rows of V, on one prepared solver."""
+    """t_j = 1/γ(v_j) for the rows of V, on one prepared solver; (t, backend, t_upper).
+
+    All vertices are solved first and checked together (`_check_gauges`);
+    a vertex whose answer fails is re-solved with the backend's default
+    settings, then by the next backends of `_backend_order`, with the
+    infeasible case settled by its Farkas certificate (`_gauge_answer`).
+    """
     basis, W = g.basis(g.cone)
     d_w = W.shape[0]
     program = _gauge_program(W, basis)
     order = _backend_order(program.kind, g.solver)
-    prepared = solvers.prepare(program, order[0])
-    out = np.empty(V.shape[0])
+    fast = _FAST_OPTIONS.get(order[0], {})
+    prepared = solvers.prepare(program, order[0], **fast)
+    k = V.shape[0]
     b = program.b.copy()
-    for j, v in enumerate(V):
+    sols = []
+    for v in V:
         b[:d_w] = v
-        value = _gauge_answer(W, basis, v, prepared.solve(b=b.copy()))
-        if value is None:
-            for name in order[1:]:
-                value = _gauge_answer(W, basis, v, solvers.solve(program.with_data(b=b), name))
-                if value is not None:
-                    break
+        sols.append(prepared.solve(b=b.copy()))
+    good = [j for j, s in enumerate(sols) if s.status.is_optimal and s.x is not None]
+    out = np.full(k, np.nan)
+    upper = np.full(k, np.inf)
+    if good:
+        X = np.array([sols[j].x for j in good])
+        U = None
+        if all(sols[j].y is not None for j in good):
+            U = -np.array([sols[j].y[:d_w] for j in good])
+        t, ok, up = _check_gauges(W, basis, V[good], X, U)
+        idx = np.asarray(good)[ok]
+        out[idx] = t[ok]
+        upper[idx] = up[ok]
+    retry = [(order[0], {})] if fast else []
+    retry += [(name, {}) for name in order[1:]]
+    for j in np.flatnonzero(np.isnan(out)):
+        v = V[j]
+        value = _gauge_answer(W, basis, v, sols[j])
+        b[:d_w] = v
+        for name, options in retry:
+            if value is not None:
+                break
+            value = _gauge_answer(W, basis, v, solvers.solve(program.with_data(b=b), name,
+                                                             **options))
         if value is None:
             raise CertificateError(f"no backend of {list(order)} gave a checkable answer for "
                                    f"task wrench {j}")
         out[j] = value
-    return out, order[0]
+        upper[j] = value if value == 0.0 else np.inf
+    return out, order[0], upper
 
 
 def min_force_for(contacts, wrench, cone="exact", center=None, scale=None, solver=None) -> Score:
