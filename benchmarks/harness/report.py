@@ -152,10 +152,48 @@ def _family_section(family, rows, settings_names):
                       _table(header, table), ""])
 
 
+def _family_scores(rows, settings_names):
+    """{(family, setting): [(success %, sgm s, backend)]}, over complete backends only."""
+    out = {}
+    for (family,), frows in _group(rows, "family").items():
+        problems = {r["problem"] for r in frows}
+        for s in settings_names:
+            scores = []
+            for (b,), brows in _group([r for r in frows if r["settings"] == s],
+                                      "backend").items():
+                if {r["problem"] for r in brows} != problems:
+                    continue
+                rate = 100.0 * sum(r["success"] for r in brows) / len(brows)
+                scores.append((rate, shifted_geometric_mean(
+                    [charged_runtime(r) for r in sorted(brows, key=lambda r: r["problem"])]), b))
+            out[family, s] = scores
+    return out
+
+
+def _summary_section(rows, settings_names):
+    scores = _family_scores(rows, settings_names)
+    table = []
+    for family in sorted({f for f, _ in scores}):
+        line = [family]
+        for s in settings_names:
+            got = scores.get((family, s), [])
+            if not got:
+                line.append("—")
+                continue
+            rate, sgm, b = min(got, key=lambda t: (-t[0], t[1], t[2]))
+            line.append(f"`{b}` ({rate:.0f}%, {_ms(sgm)} ms)")
+        table.append(line)
+    return "\n".join([
+        "## The pick per family", "",
+        "Per family and setting, the backend with the highest success rate, then the lowest "
+        "shifted geometric mean runtime (in parentheses).", "",
+        _table(["family"] + list(settings_names), table), ""])
+
+
 def _claims_section(rows, settings_names):
     by = _group(rows, "backend", "settings")
     backends = sorted({r["backend"] for r in rows})
-    header = ["backend"] + [f"{s}: claims right" for s in settings_names] + \
+    header = ["backend"] + [f"{s}: claims validated" for s in settings_names] + \
              ["validated without a claim (all settings)"]
     table = []
     for b in backends:
@@ -202,6 +240,13 @@ def _resolve_section(rows):
         _table(header, table), ""])
 
 
+def _style(backend, index):
+    """Line style by route: direct solid, qpsolvers dashed, cvxpy dotted; colour by index."""
+    route = backend.partition(":")[0]
+    dash = {"qpsolvers": "--", "cvxpy": ":"}.get(route, "-")
+    return dict(linestyle=dash, color=f"C{index % 10}", marker="os^dv<>"[index % 7])
+
+
 def _plots(rows, outdir, settings_names):
     try:
         import matplotlib
@@ -217,11 +262,11 @@ def _plots(rows, outdir, settings_names):
         if not frows:
             continue
         fig, ax = plt.subplots(figsize=(7, 4.5))
-        for (b,), brows in sorted(_group(frows, "backend").items()):
+        for i, ((b,), brows) in enumerate(sorted(_group(frows, "backend").items())):
             sizes = sorted({r["size"] for r in brows})
             med = [float(np.median([charged_runtime(r) for r in brows if r["size"] == s]))
                    for s in sizes]
-            ax.plot(sizes, med, marker="o", label=b)
+            ax.plot(sizes, med, label=b, markersize=4, **_style(b, i))
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("size (contacts, candidates or bodies)")
@@ -239,8 +284,12 @@ def _plots(rows, outdir, settings_names):
         kinds = sorted({r["kind"] for r in srows})
         if not kinds:
             continue
-        fig, axes = plt.subplots(1, len(kinds), figsize=(4.2 * len(kinds), 4), squeeze=False)
-        for ax, kind in zip(axes[0], kinds):
+        cols = min(3, len(kinds))
+        rows_ = -(-len(kinds) // cols)
+        fig, axes = plt.subplots(rows_, cols, figsize=(5.5 * cols, 4.2 * rows_), squeeze=False)
+        for ax in axes.flat[len(kinds):]:
+            ax.set_visible(False)
+        for ax, kind in zip(axes.flat, kinds):
             krows = [r for r in srows if r["kind"] == kind]
             backends = sorted({r["backend"] for r in krows})
             problems = sorted({r["problem"] for r in krows})
@@ -253,13 +302,15 @@ def _plots(rows, outdir, settings_names):
                 continue
             prof = performance_profile(times[keep], thetas)
             for j, b in enumerate(backends):
-                ax.step(thetas, prof[j], where="post", label=b)
+                style = _style(b, j)
+                style.pop("marker")
+                ax.step(thetas, prof[j], where="post", label=b, **style)
             ax.set_xscale("log")
             ax.set_ylim(0, 1.02)
             ax.set_xlabel("θ (within θ × the fastest)")
             ax.set_title(f"{kind}, {s} ({int(keep.sum())} instances)")
             ax.legend(fontsize=5)
-        axes[0][0].set_ylabel("fraction of instances solved")
+            ax.set_ylabel("fraction of instances solved")
         fig.tight_layout()
         name = f"profile_{s}.png"
         fig.savefig(os.path.join(outdir, name), dpi=90)
@@ -309,6 +360,7 @@ def write_report(path, out=None):
                          for s in SETTINGS.values() if s.name in settings_names]))
     parts += ["", "How the common options reach each solver (`solvers.options`):", "",
               _table(["backend", "option", "solver's own names"], native_table(backends)), ""]
+    parts.append(_summary_section(rows, settings_names))
     parts += ["## Results by family", "",
               "Success rate: the share of runs that passed validation. Runtime (shm): shifted "
               "geometric mean of the wall time of `solvers.solve` (translation and solve), "

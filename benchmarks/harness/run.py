@@ -14,7 +14,7 @@ from datetime import datetime, timezone
 import solvers
 
 from .families import FAMILIES
-from .results import ResultsFile
+from .results import ResultsFile, key
 from .settings import SETTINGS, Settings, backend_options
 from .validation import decision_of, validate
 from .worker import Worker, solve_task
@@ -127,86 +127,84 @@ def run(path, families=None, settings=None, backends=None, quick=False, rerun=Fa
               for b in bs for s in names}
     if rerun:
         store.drop(wanted)
-    done = store.keys()
-    total = sum(1 for k in wanted if k not in done)
-    bar = _Progress(total, progress)
+    done = {key(r): r for r in store.rows()}
+    bar = _Progress(sum(1 for k in wanted if k not in done), progress)
     written = 0
     started = time.time()
     with Worker(solve) as worker:
         for family, instances, names, backends_ in work:
-            refs = {}
-            by_size = {}
-            for inst in instances:
-                by_size.setdefault(inst.size, []).append(inst)
+            refs = _References(instances)
             for setting in names:
                 cfg = SETTINGS[setting]
-                limit = float(time_limit or (QUICK_TIME_LIMIT if quick else cfg.time_limit))
+                cfg = replace(cfg, time_limit=float(
+                    time_limit or (QUICK_TIME_LIMIT if quick else cfg.time_limit)))
                 for backend in backends_:
                     timed_out_at = None
                     for inst in instances:
-                        if (inst.name, backend, setting) in done:
-                            continue
-                        if inst.name not in refs:
-                            refs[inst.name] = reference_of(inst)
-                        row = _row(inst, backend, setting, refs[inst.name])
-                        options, missing = backend_options(backend, family.kind, cfg, limit)
-                        row["missing_options"] = " ".join(missing)
-                        row["time_limit"] = limit
-                        if timed_out_at is not None and inst.size > timed_out_at:
-                            row.update(status="skipped", runtime=math.inf, found=False,
-                                       success=False,
-                                       reason=f"timed out at size {timed_out_at}")
-                        else:
-                            sibling = _sibling(inst, by_size) if resolve else None
-                            task = dict(program=inst.program, backend=backend, options=options,
-                                        sibling=None if sibling is None else sibling.program)
-                            answer = worker.run(task, limit)
-                            _fill(row, inst, refs[inst.name], answer, _with_limit(cfg, limit))
-                            if sibling is not None and "resolve_status" in answer:
-                                if sibling.name not in refs:
-                                    refs[sibling.name] = reference_of(sibling)
-                                again = validate(sibling, refs[sibling.name], dict(
-                                    status=answer["resolve_status"], x=answer.get("resolve_x"),
-                                    y=answer.get("resolve_y"), runtime=answer["resolve_time"]),
-                                    _with_limit(cfg, limit))
-                                if answer.get("resolve_error"):
-                                    row["error"] = (row["error"] + " re-solve: "
-                                                    + answer["resolve_error"]).strip()
-                                row.update(resolve_time=answer["resolve_time"],
-                                           resolve_status=answer["resolve_status"],
-                                           resolve_success=again["success"])
-                            if row["status"] in FAILED_BY_TIME or row["runtime"] > limit:
-                                timed_out_at = inst.size
-                        store.append(row)
-                        written += 1
-                        bar.step(f"{family.name} {backend} {setting}")
+                        row = done.get((inst.name, backend, setting))
+                        if row is None:
+                            row = _measure(worker, family, inst, backend, cfg, refs, resolve,
+                                           timed_out_at)
+                            store.append(row)
+                            written += 1
+                            bar.step(f"{family.name} {backend} {setting}")
+                        if timed_out_at is None and (row["status"] in FAILED_BY_TIME
+                                                     or row["runtime"] > cfg.time_limit):
+                            timed_out_at = inst.size
     bar.close()
     _log_run(path, started, written)
     return written
 
 
-def _with_limit(cfg, limit):
-    return replace(cfg, time_limit=limit)
+class _References(dict):
+    """Reference answers of a family's instances, computed when first needed."""
+
+    def __init__(self, instances):
+        super().__init__()
+        self.by_size = {}
+        for inst in instances:
+            self.by_size.setdefault(inst.size, []).append(inst)
+
+    def of(self, inst):
+        if inst.name not in self:
+            self[inst.name] = reference_of(inst)
+        return self[inst.name]
+
+    def sibling(self, inst):
+        """The next seed of the same size (same pattern), or None."""
+        same = self.by_size[inst.size]
+        return None if len(same) < 2 else same[(same.index(inst) + 1) % len(same)]
 
 
-def _row(inst, backend, setting, ref):
-    return dict(problem=inst.name, family=inst.family, size=inst.size, seed=inst.seed,
-                kind=inst.program.kind.value, backend=backend, settings=setting,
-                reference_decision=ref["decision"])
-
-
-def _sibling(inst, by_size):
-    same = by_size[inst.size]
-    if len(same) < 2:
-        return None
-    return same[(same.index(inst) + 1) % len(same)]
-
-
-def _fill(row, inst, ref, answer, cfg):
+def _measure(worker, family, inst, backend, cfg, refs, resolve, timed_out_at):
+    """One row: run the task in the worker (unless skipped) and validate it."""
+    ref = refs.of(inst)
+    options, missing = backend_options(backend, family.kind, cfg, cfg.time_limit)
+    row = dict(problem=inst.name, family=inst.family, size=inst.size, seed=inst.seed,
+               kind=inst.program.kind.value, backend=backend, settings=cfg.name,
+               reference_decision=ref["decision"], time_limit=cfg.time_limit,
+               missing_options=" ".join(missing))
+    if timed_out_at is not None and inst.size > timed_out_at:
+        row.update(status="skipped", runtime=math.inf, found=False, success=False,
+                   reason=f"timed out at size {timed_out_at}")
+        return row
+    sibling = refs.sibling(inst) if resolve else None
+    answer = worker.run(dict(program=inst.program, backend=backend, options=options,
+                             sibling=None if sibling is None else sibling.program),
+                        cfg.time_limit)
     row.update(status=answer.get("status", ""), runtime=answer.get("runtime", math.nan),
                build_time=answer.get("build_time"), solve_time=answer.get("solve_time"),
                iterations=answer.get("iterations"), error=answer.get("error", ""))
     row.update(validate(inst, ref, answer, cfg))
+    if sibling is not None and "resolve_status" in answer:
+        again = validate(sibling, refs.of(sibling), dict(
+            status=answer["resolve_status"], x=answer.get("resolve_x"),
+            y=answer.get("resolve_y"), runtime=answer["resolve_time"]), cfg)
+        if answer.get("resolve_error"):
+            row["error"] = (row["error"] + " re-solve: " + answer["resolve_error"]).strip()
+        row.update(resolve_time=answer["resolve_time"], resolve_status=answer["resolve_status"],
+                   resolve_success=again["success"])
+    return row
 
 
 def _log_run(path, started, written):
