@@ -15,6 +15,7 @@ from functools import lru_cache
 
 import numpy as np
 from scipy.linalg.lapack import dgesdd as _gesdd
+from scipy.linalg.lapack import dsyev as _syev
 
 import solvers
 
@@ -77,8 +78,24 @@ def _singular_values(W):
     return sigma if info == 0 else np.linalg.svd(W, compute_uv=False)
 
 
+#: λ_min(W Wᵀ) / λ_max above which the Gram matrix decides full rank
+GRAM_SCREEN = 1e-6
+
+
 def _rank(W):
+    """(rank, σ_min, rank tolerance) of W, σ_min the d_w-th singular value.
+
+    Well-conditioned W (λ_min(W Wᵀ) > 1e-6 λ_max, i.e. σ_min > 1e-3 σ_max)
+    are decided from the eigenvalues of the d_w × d_w Gram matrix: their
+    error is O(N ε λ_max), so σ_min = √λ_min is then accurate to ~1e-8
+    relative. Every other W gets a full SVD.
+    """
     d_w, N = W.shape
+    if N >= d_w:
+        lam, _, info = _syev(W @ W.T, compute_v=0)
+        if info == 0 and lam[0] > GRAM_SCREEN * lam[-1] > 0:
+            top = math.sqrt(lam[-1])
+            return d_w, math.sqrt(lam[0]), RANK_TOL * max(1.0, top)
     sigma = _singular_values(W) if N else np.zeros(0)
     if sigma.size < d_w:
         sigma = np.concatenate([sigma, np.zeros(d_w - sigma.size)])

@@ -993,3 +993,18 @@ def test_equilibrium_spatial_wrench_of_wrong_shape():
 def test_equilibrium_unknown_objective(objective):
     with pytest.raises(ValueError, match="objective"):
         equilibrium(antipodal(0.5), [0.0, -1.0, 0.0], objective=objective)
+
+
+def test_rank_from_the_gram_matrix_agrees_with_the_svd():
+    # well-conditioned W take the Gram-matrix path, ill-conditioned ones the SVD;
+    # both must give the SVD's rank and smallest singular value
+    from closure.analysis import _rank
+
+    rng = np.random.default_rng(7)
+    for scale in (1.0, 1e-2, 1e-4, 1e-8, 0.0):
+        W = rng.normal(size=(6, 32))
+        W[5] = W[4] + scale * rng.normal(size=32)   # σ_min ≈ scale
+        rank, sigma_min, rank_tol = _rank(W)
+        sigma = np.linalg.svd(W, compute_uv=False)
+        assert rank == int((sigma > 1e-9 * max(1.0, sigma[0])).sum())
+        assert sigma_min == pytest.approx(sigma[-1], rel=1e-7, abs=1e-12 * sigma[0])
