@@ -62,3 +62,15 @@ def test_a_report_from_a_csv(tmp_path):
 def test_an_empty_csv_is_an_error(tmp_path):
     with pytest.raises(ValueError, match="results"):
         write_report(tmp_path / "none.csv")
+
+
+def test_failure_reasons_are_grouped_without_their_numbers():
+    from benchmarks.harness.report import reason_kind
+
+    assert reason_kind("primal residual 2.3e-05 > 1e-06") == "primal residual"
+    assert reason_kind("duality gap 1.0e-06 > 1e-06") == "duality gap"
+    assert reason_kind("over the time limit (12.3 s)") == "over the time limit"
+    assert reason_kind("timed out at size 256") == "timed out at size N"
+    assert reason_kind("decision 'closed' ≠ reference 'not closed'") == \
+        "decision 'closed' ≠ reference 'not closed'"
+    assert reason_kind("") == "—"

@@ -134,3 +134,19 @@ def test_a_milp_answer_must_be_integral_and_optimal():
     assert validate(inst, ref, answer([1.0], None), MID)["success"]
     half = validate(inst, ref, answer([0.5], None), MID)
     assert not half["success"] and half["primal_residual"] == pytest.approx(0.5)
+
+
+def test_a_rank_deficient_grasp_is_not_closed_whatever_its_margin():
+    # two frictionless fingers pinching a planar object: the internal force (½, ½) gives
+    # margin s* = ½ > 0, but W has rank 1 < 3 (nothing resists a sideways push)
+    import solvers
+
+    program = force_closure_program(ContactSet([[-1, 0], [1, 0]], [[1, 0], [-1, 0]]))
+    inst = instance(program, "closure")
+    assert inst.full_rank is False
+    sol = solvers.solve(program, "clarabel")
+    assert -sol.objective == pytest.approx(0.5, abs=1e-7)
+    ref = dict(status="optimal", objective=sol.objective, decision="not closed")
+    v = validate(inst, ref, answer(sol.x, sol.y), MID)
+    assert v["decision"] == "not closed" and v["success"]
+    assert instance(closed_grasp_program(), "closure").full_rank is True

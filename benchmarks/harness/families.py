@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import zlib
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Callable
 
 import numpy as np
@@ -69,6 +70,13 @@ class Instance:
     question: str
     program: ConicProgram
     reference: Callable[[], str] | None = field(default=None, repr=False)
+
+    @cached_property
+    def full_rank(self):
+        """For a closure question, whether its W has full rank (else True)."""
+        from .validation import wrench_rank_full
+
+        return self.question != "closure" or wrench_rank_full(self.program)
 
 
 @dataclass(frozen=True)

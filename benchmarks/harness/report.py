@@ -18,8 +18,9 @@ from __future__ import annotations
 
 import math
 import os
-import platform
 import json
+import platform
+import re
 from collections import defaultdict
 from datetime import datetime, timezone
 from importlib import metadata
@@ -58,6 +59,13 @@ def performance_profile(times, thetas):
     ratio = times / best
     return np.array([[float(np.mean(ratio[:, j] <= th)) for th in thetas]
                      for j in range(times.shape[1])])
+
+
+def reason_kind(reason):
+    """A failure reason without its numbers: "primal residual 2e-05 > 1e-06" → "primal residual"."""
+    kind = re.sub(r"\s*\(.*", "", reason or "")
+    kind = re.sub(r"\s*[-+]?\d[\d.]*(e[-+]?\d+)?\s*>.*$", "", kind)
+    return re.sub(r"\d+", "N", kind).strip() or "—"
 
 
 def _machine():
@@ -372,10 +380,10 @@ def write_report(path, out=None):
     parts.append(_claims_section(rows, settings_names))
     if any(r["resolve_time"] == r["resolve_time"] for r in rows):
         parts.append(_resolve_section(rows))
-    failures = _group([r for r in rows if not r["success"]], "backend", "reason")
     reasons = defaultdict(int)
-    for (b, why), got in failures.items():
-        reasons[b, why.split(" (")[0].split(" > ")[0].split(" at size")[0]] += len(got)
+    for r in rows:
+        if not r["success"]:
+            reasons[r["backend"], reason_kind(r["reason"])] += 1
     parts += ["## Why runs failed", "",
               _table(["backend", "reason", "runs"],
                      [[f"`{b}`", why or "—", n] for (b, why), n in sorted(reasons.items())]), ""]

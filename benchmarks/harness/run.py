@@ -53,7 +53,8 @@ def reference_of(instance):
             continue
         if sol.status.is_optimal and sol.x is not None:
             ref = dict(status="optimal", objective=float(sol.objective),
-                       decision=decision_of(instance.question, program, sol.x, False, 1e-7))
+                       decision=decision_of(instance.question, program, sol.x, False, 1e-7,
+                                            instance.full_rank))
         elif sol.status.is_infeasible:
             ref = dict(status="infeasible", objective=math.nan,
                        decision=decision_of(instance.question, program, None, True, 0.0))

@@ -9,7 +9,8 @@ A run succeeds when, recomputed in numpy from its x and y,
 (the optimality conditions in Clarabel's convention, `ConicProgram.residuals`)
 or, when the reference program is infeasible, y is a Farkas certificate
 (Aᵀ y ≈ 0, bᵀ y < 0, y ∈ K*, `solvers.backend.farkas_certificate` at ε);
-its decision equals the reference decision; its status does not contradict
+its decision equals the reference decision (for closure: margin s* > τ
+and rank W = d_w, `wrench_rank_full`); its status does not contradict
 the reference (optimal for an infeasible program or the reverse: a user
 reading the status would be misled); and it ran within the time limit. MILPs have no duals: the optimal value must equal the reference's.
 Whatever status the backend claims is recorded beside, never trusted.
@@ -34,7 +35,21 @@ def objective(program, x):
     return value
 
 
-def decision_of(question, program, x, infeasible, decision_tol):
+def wrench_rank_full(program):
+    """Whether the W of a margin program (its first d_w rows and N columns) has rank d_w.
+
+    The margin program alone cannot see a rank-deficient W (an internal
+    force of a grasp that leaves some wrench free has s* > 0), so the
+    closure decision is s* > τ and this, decided by numpy's SVD with the
+    closure API's relative tolerance 1e-9.
+    """
+    d_w = program.cones[0].dim - 1
+    W = program.A[:d_w, :program.n - 1].toarray()
+    sigma = np.linalg.svd(W, compute_uv=False)
+    return sigma.size == d_w and bool(sigma[-1] > 1e-9 * max(1.0, sigma[0]))
+
+
+def decision_of(question, program, x, infeasible, decision_tol, full_rank=True):
     """The answer to the instance's question that a solution gives."""
     if infeasible:
         return {"closure": "not closed", "equilibrium": "infeasible",
@@ -43,7 +58,7 @@ def decision_of(question, program, x, infeasible, decision_tol):
         return ""
     value = objective(program, x)
     if question == "closure":
-        return "closed" if -value > decision_tol else "not closed"
+        return "closed" if -value > decision_tol and full_rank else "not closed"
     if question == "equilibrium":
         return "feasible"
     if question == "milp":
@@ -97,7 +112,8 @@ def validate(instance, reference, result, settings):
         out["primal_residual"] = primal
         out["dual_residual"] = res.get("dual", math.nan)
         out["duality_gap"] = res.get("gap", math.nan)
-        out["decision"] = decision_of(instance.question, program, x, False, settings.decision_tol)
+        out["decision"] = decision_of(instance.question, program, x, False, settings.decision_tol,
+                                      instance.full_rank)
         if not primal <= eps:
             out["reason"] = f"primal residual {primal:.1e} > {eps:g}"
         elif milp:
