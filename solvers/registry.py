@@ -4,10 +4,16 @@ Names: the direct backends ``clarabel``, ``highs``, ``osqp``, ``scs``,
 ``scipy``; ``qpsolvers:NAME`` for any solver qpsolvers sees; ``cvxpy`` (cvxpy
 picks the solver) and ``cvxpy:NAME`` for any solver cvxpy has installed.
 
-The default order per class below was chosen by measurement
-(``benchmarks/solver_micro.py``, table in benchmarks/README.md): for each
-class the fastest installed backend on this toolkit's small programs comes
-first; only backends that are exact to their tolerance are listed.
+The default order per class below was chosen by measurement: the solver
+micro-benchmark (``benchmarks/solver_micro.py``) and the solver comparison
+over every closure program (``python -m benchmarks run``, report in
+benchmarks/results/REPORT.md, reading in benchmarks/README.md). The first
+entry answers every program; the next ones are the fallbacks of the closure
+API when an answer fails its certificate check, so they are ordered by how
+often their answers validate, then by speed: for QPs SCS (100% validated at
+default settings) and HiGHS before OSQP (75%). Only direct backends give
+infeasibility certificates every time, so qpsolvers backends (PIQP is the
+fastest on large closure LPs) are not defaults.
 """
 
 from __future__ import annotations
@@ -29,7 +35,7 @@ DIRECT_BACKENDS = _DIRECT = {
 
 DEFAULT_ORDER = {
     ProgramClass.LP: ("clarabel", "highs", "scipy", "scs", "cvxpy"),
-    ProgramClass.QP: ("clarabel", "osqp", "highs", "scs", "cvxpy"),
+    ProgramClass.QP: ("clarabel", "scs", "highs", "osqp", "cvxpy"),
     ProgramClass.SOCP: ("clarabel", "scs", "cvxpy"),
     ProgramClass.QPSOC: ("clarabel", "scs", "cvxpy"),
     ProgramClass.MILP: ("highs", "scipy", "cvxpy"),
