@@ -79,6 +79,16 @@ def _settings(options):
     return settings
 
 
+_DEFAULT_SETTINGS = []
+
+
+def _default_settings():
+    """`_settings({})`, built once: OSQP copies its settings into every solver it sets up."""
+    if not _DEFAULT_SETTINGS:
+        _DEFAULT_SETTINGS.append(_settings({}))
+    return _DEFAULT_SETTINGS[0]
+
+
 def _error(code, where):
     try:
         code = int(code)
@@ -155,9 +165,9 @@ class OSQPBackend(Backend):
 
     def solve(self, program, options):
         t0 = perf_counter()
-        settings = _settings(options)
+        settings = _settings(options) if options else _default_settings()
         P = program.P_triu if program.P is not None else _empty_p(program.n)
-        lower = _lower(program.b, _eq_mask(program))
+        lower = program.cached("osqp_lower", lambda: _lower(program.b, _eq_mask(program)))
         t1 = perf_counter()
         solver = _setup(P, program.q, program.A, lower, program.b, settings)
         solver.solve()

@@ -44,6 +44,7 @@ from .solution import Solution, Status
 # HiGHS model status codes, as SciPy quotes them in its message
 _H_MODEL_ERROR, _H_LOAD_ERROR = 2, 1
 _H_UNBOUNDED_OR_INFEASIBLE = 9
+_H_OPTIMAL = 7
 _H_TIME_LIMIT = 13
 _H_BY_CODE = {11: Status.INTERRUPTED, 12: Status.INTERRUPTED, 13: Status.TIME_LIMIT,
               14: Status.ITERATION_LIMIT, 15: Status.UNKNOWN, 16: Status.ITERATION_LIMIT,
@@ -68,6 +69,8 @@ def _highs_code(message):
 
 def _status(result):
     """Common status of a linprog/milp result and the HiGHS model status code."""
+    if result.status == 0:
+        return Status.OPTIMAL, _H_OPTIMAL
     code = _highs_code(result.message)
     if code in (_H_MODEL_ERROR, _H_LOAD_ERROR):
         raise SolverError(f"HiGHS rejected the model: {result.message}", "scipy")
@@ -117,6 +120,21 @@ def _call(fn, *args, **kwargs):
     return result
 
 
+def _duals(program, zero, ineq, eq):
+    """y in the common convention from linprog's marginals (which are −y), rows in order."""
+    if eq.size == 0:
+        return -ineq
+    if ineq.size == 0:
+        return -eq
+    n_eq = eq.size
+    if zero[:n_eq].all():
+        return -np.concatenate([eq, ineq])
+    y = np.empty(program.m)
+    y[~zero] = ineq
+    y[zero] = eq
+    return np.negative(y, out=y)
+
+
 def _objective(status, x, fun):
     if status.is_unbounded:
         return -np.inf
@@ -164,10 +182,7 @@ class ScipyBackend(Backend):
                                             Status.ITERATION_LIMIT):
             x = np.asarray(res.x, dtype=float)
         if status is Status.OPTIMAL and res.ineqlin.marginals is not None:
-            y = np.empty(program.m)
-            y[~zero] = res.ineqlin.marginals
-            y[zero] = res.eqlin.marginals
-            np.negative(y, out=y)
+            y = _duals(program, zero, res.ineqlin.marginals, res.eqlin.marginals)
         sol = Solution(
             status=status, x=x, y=y, objective=_objective(status, x, res.fun), backend="scipy",
             build_time=(t1 - t0) + (perf_counter() - t2) - extra, solve_time=(t2 - t1) + extra,
