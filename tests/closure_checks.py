@@ -218,3 +218,14 @@ def cube_seven_misplaced():
               [.5, .5, -1], [-.5, -.5, -1], [0, 0, 1]]
     normals = [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, 1], [0, 0, -1]]
     return ContactSet(points, normals)
+
+
+def make_grasp(seed, d, k, mu, model="auto", spread=0.5):
+    """`random_grasp` as a ContactSet (soft fingers with torsion 0.05 when asked)."""
+    from closure import ContactSet
+
+    rng = np.random.default_rng(seed)
+    P, N = random_grasp(rng, d, k, spread=spread)
+    if model == "soft":
+        return ContactSet(P, N, friction=mu, model="soft", torsion=0.05)
+    return ContactSet(P, N, friction=mu)

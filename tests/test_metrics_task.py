@@ -1,0 +1,277 @@
+"""Tests of closure.metrics.task: task resistance and the least force for a load.
+
+Expected values are derived by hand in the comments, or recomputed here from the
+raw points and normals (wrenches rebuilt with np.cross, hulls with scipy's
+ConvexHull called directly), never by the code under test. The only library
+call used to rebuild anything is `ContactSet.tangent_frame`, the convention
+that places the m polyhedral edges (tests/closure_checks.py says why).
+"""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.spatial import ConvexHull
+
+from closure import ContactSet, examples
+from closure import metrics as M
+
+# --------------------------------------------------------------------------- helpers
+
+
+def sphere_grasp(seed, k=4, mu=0.5):
+    """k hard contacts on the unit sphere pushing inward (as benchmarks.common)."""
+    rng = np.random.default_rng(seed)
+    p = rng.normal(size=(k, 3))
+    p /= np.linalg.norm(p, axis=1, keepdims=True)
+    return ContactSet(p, -p, friction=mu)
+
+
+def closed_sphere_grasps(n, k=4, mu=0.5):
+    """The first n seeds whose grasp is closed with 8 edges (Q1 > 0.02)."""
+    out, seed = [], 0
+    while len(out) < n:
+        cs = sphere_grasp(seed, k, mu)
+        if M.epsilon(cs).value > 0.02:
+            out.append(cs)
+        seed += 1
+    return out
+
+
+def hand_reference(cs):
+    """c = mean of the points, ρ = largest distance to it (DESIGN.md)."""
+    c = cs.points.mean(axis=0)
+    rho = float(np.linalg.norm(cs.points - c, axis=1).max())
+    return c, rho
+
+
+def hand_edge_wrenches(cs, m, c, rho):
+    """Per contact, the (m or 2 or 1, d_w) wrenches of its cone edges, built by hand.
+
+    Edge j of a hard 3D contact: n + μ(cos 2πj/m u + sin 2πj/m v); planar:
+    n ± μ t, t = n rotated by +90°; frictionless: n. Wrench (f, (p − c) × f / ρ).
+    """
+    out = []
+    frame = cs.tangent_frame()
+    for i in range(len(cs)):
+        p, n, mu = cs.points[i], cs.normals[i], cs.friction[i]
+        if mu == 0:
+            F = n[None, :]
+        elif cs.dim == 2:
+            t = np.array([-n[1], n[0]])
+            F = np.array([n + mu * t, n - mu * t])
+        else:
+            th = 2 * np.pi * np.arange(m) / m
+            u, v = frame[i]
+            F = n + mu * (np.cos(th)[:, None] * u + np.sin(th)[:, None] * v)
+        if cs.dim == 2:
+            r = p - c
+            tau = (r[0] * F[:, 1] - r[1] * F[:, 0])[:, None]
+        else:
+            tau = np.cross(p - c, F)
+        out.append(np.hstack([F, tau / rho]))
+    return out
+
+
+def hand_q(points):
+    """Inradius about 0 of conv(points ∪ {0}) from scipy's facets: min(−b) if all > 0."""
+    P = np.vstack([np.zeros(points.shape[1]), points])
+    h = ConvexHull(P)
+    beta = -h.equations[:, -1]
+    return (float(beta.min()) if beta.min() > 1e-12 else 0.0), h
+
+
+def cross_polytope(d_w, dim, rho):
+    """±e_i in the scaled coordinates (f, τ/ρ), i.e. ±ρ e_i on the torque rows physically."""
+    T = np.vstack([np.eye(d_w), -np.eye(d_w)])
+    T[:, dim:] *= rho
+    return T
+
+
+# ============================================================== task resistance
+@pytest.mark.parametrize("index", range(3))
+def test_task_resistance_cross_polytope_relation_and_methods(index):
+    # T = cross-polytope in the scaled coordinates: Q1 ≤ t* ≤ √d_w·Q1 (derivation in
+    # metrics.task_resistance: t* = min_f β_f/‖a_f‖∞ and ‖a‖∞ ≤ ‖a‖₂ = 1 ≤ √d ‖a‖∞).
+    cs = closed_sphere_grasps(3)[index]
+    rho = M.epsilon(cs).scale
+    T = cross_polytope(6, 3, rho)
+    q1 = M.epsilon(cs, cone=8).value
+    lp = M.task_resistance(cs, T, cone=8)
+    hull = M.task_resistance(cs, T, cone=8, method="hull")
+    assert q1 - 1e-9 <= lp.value <= math.sqrt(6) * q1 + 1e-9
+    assert abs(lp.value - hull.value) <= 1e-7 * max(1, lp.value)
+    assert np.allclose(lp.details["per_vertex"], hull.details["per_vertex"], rtol=1e-6)
+    # hand: min over scipy's facets of β_f / ‖a_f‖∞
+    c, rho_h = hand_reference(cs)
+    _, h = hand_q(np.vstack(hand_edge_wrenches(cs, 8, c, rho_h)))
+    hand = float((-h.equations[:, -1] / np.abs(h.equations[:, :-1]).max(axis=1)).min())
+    assert abs(lp.value - hand) <= 1e-7
+    # polyhedral (inscribed) ≤ exact, the SOCP per vertex
+    exact = M.task_resistance(cs, T, cone="exact")
+    assert lp.value <= exact.value + 1e-7
+    assert np.all(lp.details["per_vertex"] <= exact.details["per_vertex"] + 1e-7)
+    # and the exact one is below the circumscribed polyhedral value
+    wide = cs.with_friction(cs.friction / math.cos(math.pi / 8))
+    assert exact.value <= M.task_resistance(wide, T, cone=8, center=c, scale=rho_h).value + 1e-7
+
+
+def test_task_resistance_planar_by_hand():
+    # Antipodal square, c = 0, ρ = 1. Edge wrenches: (1, μ, −μ), (1, −μ, μ) at (−1, 0) and
+    # (−1, μ, μ), (−1, −μ, −μ) at (1, 0), weights λ with Σλ ≤ 1.
+    # Along +x: (t, 0, 0) = λ1 (1, μ, −μ) + λ2 (1, −μ, μ) with λ1 = λ2, t = λ1 + λ2 ≤ 1,
+    # and no edge gives more fx per unit normal force: t_x = 1.
+    # Along +y: every edge gives |fy| ≤ μ per unit normal force, and λ1 = λ3 on
+    # (1, μ, −μ) and (−1, μ, μ) balances fx and τ with fy = μ(λ1 + λ3): t_y = μ.
+    # T = conv{(1, 0, 0), (0, 1, 0)} does not contain the origin, so closure (μ > 0)
+    # is checked separately; t* = min(1, μ).
+    cs = examples.antipodal_square(1.0)
+    T = [[1.0, 0, 0], [0, 1.0, 0]]
+    got = M.task_resistance(cs, T, cone="exact")
+    assert abs(got.value - 1.0) <= 1e-7
+    assert np.allclose(got.details["per_vertex"], [1.0, 1.0], atol=1e-7)
+    cs = examples.antipodal_square(0.4)
+    got = M.task_resistance(cs, T)
+    assert abs(got.value - 0.4) <= 1e-7
+    # a zero wrench among the vertices is ignored (t·0 ∈ GWS for every t)
+    assert abs(M.task_resistance(cs, T + [[0.0, 0, 0]]).value - 0.4) <= 1e-7
+
+
+def hand_gauges(cs, m, T, c, rho):
+    """t_j = 1/γ(v_j) by scipy's linprog on the hand-built edge wrenches (no closure code).
+
+    γ(v) = min Σλ subject to Σ λ_e w_e = v (scaled coordinates), λ ≥ 0: every
+    edge has normal component 1. Infeasible (v outside the wrench cone): t = 0.
+    """
+    from scipy.optimize import linprog
+
+    E = np.vstack(hand_edge_wrenches(cs, m, c, rho))
+    V = np.array(T, dtype=float)
+    V[:, cs.dim:] /= rho
+    out = []
+    for v in V:
+        r = linprog(np.ones(len(E)), A_eq=E.T, b_eq=v, bounds=(0, None), method="highs")
+        out.append(1.0 / r.fun if r.status == 0 else 0.0)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("index", range(3))
+def test_task_resistance_equals_independent_per_vertex_gauges(index):
+    # every t_j against its own LP built by hand and solved by scipy, and every direct LP
+    # backend (the prepared one-solver-per-vertex path, checked in numpy) on the same value
+    import solvers
+
+    cs = closed_sphere_grasps(3)[index]
+    c, rho = hand_reference(cs)
+    T = cross_polytope(6, 3, rho) * np.array([[1.0], [0.5]]).repeat(6, axis=0)
+    hand = hand_gauges(cs, 8, T, c, rho)
+    backends = [b for b in ("clarabel", "highs", "scipy") if b in solvers.available_backends()]
+    for backend in backends:
+        got = M.task_resistance(cs, T, cone=8, solver=backend)
+        assert got.details["backend"] == backend
+        assert np.allclose(got.details["per_vertex"], hand, rtol=1e-7, atol=0)
+        assert abs(got.value - hand.min()) <= 1e-7 * hand.min()
+        lo, hi = got.details["bounds"]
+        assert lo == got.value and abs(hi - lo) <= 1e-6 * lo  # the dual bound closes the gap
+
+
+def test_task_resistance_exact_cones_every_socp_backend_and_bounds():
+    import solvers
+
+    cs = closed_sphere_grasps(1)[0]
+    rho = M.epsilon(cs).scale
+    T = cross_polytope(6, 3, rho)
+    ref = M.task_resistance(cs, T, cone="exact", solver="clarabel")
+    lo, hi = ref.details["bounds"]
+    assert lo == ref.value and abs(hi - lo) <= 1e-6 * lo
+    for backend in ("scs",):
+        if backend not in solvers.available_backends():
+            continue
+        got = M.task_resistance(cs, T, cone="exact", solver=backend)
+        assert abs(got.value - ref.value) <= 1e-4 * ref.value
+    # inscribed 8-edge cones ≤ exact ≤ circumscribed, vertex by vertex, by hand
+    c, rho_h = hand_reference(cs)
+    inner = hand_gauges(cs, 8, T, c, rho_h)
+    outer = hand_gauges(cs.with_friction(cs.friction / math.cos(math.pi / 8)), 8, T, c, rho_h)
+    per = ref.details["per_vertex"]
+    assert np.all(inner <= per * (1 + 1e-7)) and np.all(per <= outer * (1 + 1e-7))
+
+
+def test_task_resistance_retries_answers_that_fail_the_check(monkeypatch):
+    # first settings that stop Clarabel after one iteration: every answer fails the numpy
+    # check and is re-solved with Clarabel's defaults, to the same value
+    from closure.metrics import task
+
+    cs = closed_sphere_grasps(1)[0]
+    T = cross_polytope(6, 3, M.epsilon(cs).scale)
+    ref = M.task_resistance(cs, T, cone=8, solver="clarabel")
+    monkeypatch.setitem(task._FAST_OPTIONS, "clarabel", {"max_iter": 1})
+    got = M.task_resistance(cs, T, cone=8, solver="clarabel")
+    assert np.allclose(got.details["per_vertex"], ref.details["per_vertex"], rtol=1e-9)
+    assert got.details["bounds"][1] == np.inf  # re-solved vertices carry no dual bound
+
+
+def test_task_resistance_of_mixed_models_by_hull_and_row_helpers():
+    # frictionless + hard + soft contacts: the batched slack and support helpers agree with
+    # the one-vector cone_slacks and with the program max u·Wx, x ∈ K, Σ normal ≤ 1
+    import solvers
+    from closure.certificates import cone_slacks
+    from closure.metrics.base import _Grasp
+    from closure.metrics.task import _row_slacks, _support
+    from closure.programs import cone_list
+
+    rng = np.random.default_rng(5)
+    p = rng.normal(size=(5, 3))
+    p /= np.linalg.norm(p, axis=1, keepdims=True)
+    cs = ContactSet(p, -p, friction=[0.0, 0.5, 0.4, 0.6, 0.3],
+                    model=["frictionless", "hard", "soft", "hard", "soft"],
+                    torsion=[0.0, 0.0, 0.1, 0.0, 0.2])
+    for cone in ("exact", 6):
+        g = _Grasp(cs, cone)
+        basis, W = g.basis(cone)
+        X = rng.normal(size=(4, W.shape[1]))
+        assert np.allclose(_row_slacks(X, basis), [cone_slacks(x, basis) for x in X])
+        U = rng.normal(size=(3, 6))
+        h = _support(W, basis, U)
+        N = W.shape[1]
+        normal = basis.normal.astype(float)
+        import scipy.sparse as sp
+        A = sp.vstack([sp.csc_matrix(normal[None, :]), -sp.identity(N)], format="csc")
+        for u, hu in zip(U, h):
+            prog = solvers.ConicProgram(-(W.T @ u), A, np.r_[1.0, np.zeros(N)],
+                                        [solvers.NonNeg(1)] + cone_list(basis))
+            best = max(0.0, -solvers.solve(prog, "clarabel").objective)
+            assert abs(hu - best) <= 1e-6 * (1 + best)
+    # and task resistance with these models: LP equals the polar of the hull
+    T = cross_polytope(6, 3, M.epsilon(cs, cone=6).scale)
+    lp = M.task_resistance(cs, T, cone=6)
+    hull = M.task_resistance(cs, T, cone=6, method="hull")
+    assert abs(lp.value - hull.value) <= 1e-7 * max(1.0, lp.value)
+
+
+def test_origin_inside_symmetric_shortcut_agrees_with_qhull():
+    from closure.metrics import task
+
+    rng = np.random.default_rng(2)
+    A = rng.normal(size=(6, 6))
+    sym = np.vstack([A, -A])
+    assert task._origin_inside(sym)
+    flat = sym.copy()
+    flat[:, 5] = 0.0  # symmetric but not full-dimensional: 0 is on the boundary
+    assert not task._origin_inside(flat)
+    shifted = sym + 10.0  # not symmetric, origin outside: qhull decides
+    assert not task._origin_inside(shifted)
+    assert task._origin_inside(np.vstack([sym, 0.1 * A[:1]]))  # not symmetric, inside
+
+
+# ============================================================== min force
+def test_min_force_for_by_hand():
+    # Antipodal square, μ = 0.5, gravity (0, −1, 0) at c = 0: the fingers must supply
+    # fy = 1 by friction. Torque about c: (−1)·fy1 + 1·fy2 = 0 ⇒ fy1 = fy2 = 1/2; fx:
+    # c1 = c2 = c. Coulomb: 1/2 ≤ μ c ⇒ c ≥ 1/(2μ) = 1, so the smallest largest normal
+    # force is 1.
+    cs = examples.antipodal_square(0.5)
+    got = M.min_force_for(cs, [0, -1.0, 0])
+    assert abs(got.value - 1.0) <= 1e-6 and got.details["feasible"]
+    # μ = 0: impossible, inf
+    assert M.min_force_for(examples.antipodal_square(0.0), [0, -1.0, 0]).value == np.inf
