@@ -72,6 +72,8 @@ def test_the_plan_names_bad_arguments():
         plan(["no such family"])
     with pytest.raises(ValueError, match="settings"):
         plan(["fc_spatial_m8"], ["extreme"])
+    with pytest.raises(ValueError, match="backends: no installed backend matches"):
+        plan(["fc_spatial_m8"], backends=["no-such-solver*"])
 
 
 def test_backends_follow_the_program_class():

@@ -106,6 +106,12 @@ def plan(families=None, settings=None, backends=None, quick=False, sizes=None):
     bad = [s for s in names if s not in SETTINGS]
     if bad:
         raise ValueError(f"settings: unknown {bad}; known: {list(SETTINGS)}")
+    if backends:
+        installed = list(solvers.available_backends())
+        unmatched = [p for p in backends if not any(fnmatch.fnmatch(b, p) for b in installed)]
+        if unmatched:
+            raise ValueError(f"backends: no installed backend matches {unmatched}; "
+                             f"installed: {', '.join(installed)}")
     out = []
     for name in chosen:
         family = FAMILIES[name]
