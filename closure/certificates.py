@@ -60,20 +60,30 @@ class Certificate:
 
 
 def cone_slacks(values, basis: ConeBasis):
-    """Per cone: value itself for generators, v₀ − ‖v₁:‖ for each SOC block."""
+    """Per cone: value itself for generators, v₀ − ‖v₁:‖ for each SOC block (1-D values)."""
     n0 = basis.n_nonneg
+    if not basis.soc_sizes:
+        return values[:n0]
     r = basis.block
-    if r and not n0 and basis.soc_sizes == (r,) * (basis.size // r):
+    if r and not n0:
         v = values.reshape(-1, r)
-        return v[:, 0] - np.sqrt((v[:, 1:] * v[:, 1:]).sum(axis=1))
-    out = [values[:n0]]
-    if basis.soc_sizes:
-        sizes = np.asarray(basis.soc_sizes)
-        start = n0 + np.cumsum(sizes) - sizes
-        rest = values[n0:]
-        sq = np.add.reduceat(rest * rest, start - n0) - rest[start - n0] ** 2
-        out.append(values[start] - np.sqrt(np.maximum(sq, 0.0)))
-    return np.concatenate(out)
+        t = v[:, 1:]
+        return v[:, 0] - np.sqrt(np.einsum("ij,ij->i", t, t))
+    sizes = np.asarray(basis.soc_sizes)
+    start = n0 + np.cumsum(sizes) - sizes
+    rest = values[n0:]
+    sq = np.add.reduceat(rest * rest, start - n0) - rest[start - n0] ** 2
+    return np.concatenate([values[:n0], values[start] - np.sqrt(np.maximum(sq, 0.0))])
+
+
+def _normal_total(weights, basis):
+    """Σ of the weights of the normal columns."""
+    r = basis.block
+    if r and not basis.n_nonneg:
+        return float(weights[::r].sum())
+    if r and not basis.soc_sizes:
+        return float(weights.sum())
+    return float(weights[basis.normal].sum())
 
 
 def check_internal_force(W, basis, weights, sigma_min, rank_tol):
@@ -83,12 +93,14 @@ def check_internal_force(W, basis, weights, sigma_min, rank_tol):
         return None, "no finite weights"
     if sigma_min <= rank_tol:
         return None, f"wrench matrix rank deficient (sigma_min={sigma_min:.3g})"
-    total = float(weights[basis.normal].sum())
+    total = _normal_total(weights, basis)
     if not total > 0:
         return None, "normal forces do not add up to a positive total"
     x = weights / total
-    residual = float(np.linalg.norm(W @ x))
-    slack = float(cone_slacks(x, basis).min(initial=np.inf))
+    r = W @ x
+    residual = math.sqrt(r @ r)
+    slacks = cone_slacks(x, basis)
+    slack = float(slacks.min()) if slacks.size else math.inf
     if not slack > 2.0 * residual / sigma_min:
         return None, (f"internal force not strictly inside the cones after the residual is "
                       f"absorbed (slack={slack:.3g}, residual={residual:.3g})")

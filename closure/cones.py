@@ -60,9 +60,10 @@ class ConeBasis:
         Sizes of the second-order blocks that follow, in order.
     cone : 'exact' or int
     block : int
-        r > 0 when contact i owns exactly the columns i·r … i·r + r − 1 and
-        none carries a moment; 0 when the columns are not known to be laid
-        out so.
+        r > 0 when contact i owns exactly the columns i·r … i·r + r − 1,
+        none carries a moment, and the cone of each contact is either one
+        SOC block of size r (normal column first) or r normal generators;
+        0 when the columns are not known to be laid out so.
     """
 
     forces: np.ndarray
@@ -82,9 +83,6 @@ class ConeBasis:
     def is_polyhedral(self):
         """True when every column is a nonnegative generator (an LP)."""
         return not self.soc_sizes
-
-
-_HARD_BYTE = np.int8(HARD).tobytes()
 
 
 @lru_cache(maxsize=64)
@@ -132,8 +130,7 @@ def cone_basis(contacts: ContactSet, cone="exact") -> ConeBasis:
     cone = check_cone(cone)
     k, d = len(contacts), contacts.dim
     n, mu, gamma, model = contacts.normals, contacts.friction, contacts.torsion, contacts.model
-    if (d == 3 and k and model.dtype == np.int8 and model.tobytes() == _HARD_BYTE * k
-            and mu.min() > 0):
+    if contacts.all_hard:
         return _hard_basis(n, mu, contacts.tangent_frame(), k, cone)
     frictional = ((model != FRICTIONLESS) & (mu > 0)) | ((model == SOFT) & (gamma > 0))
     lone = np.flatnonzero(~frictional)

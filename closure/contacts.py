@@ -92,6 +92,15 @@ def _models(model, friction, torsion, k, dim):
     return codes
 
 
+def _all_hard(model, friction, dim):
+    """True for spatial contacts that are all hard with μ > 0 (the commonest grasp)."""
+    k = model.shape[0]
+    return bool(dim == 3 and k and model.tobytes() == _HARD_BYTES * k and friction.min() > 0)
+
+
+_HARD_BYTES = np.int8(HARD).tobytes()
+
+
 class ContactSet:
     """Contacts on one rigid object, in the plane (d = 2) or in space (d = 3).
 
@@ -113,9 +122,16 @@ class ContactSet:
         every wrench computation on these contacts (shapes set their centroid
         and size here); None: the mean of the points and their largest
         distance from it (DESIGN.md).
+
+    Attributes
+    ----------
+    all_hard : bool
+        Spatial contacts, every one hard with μ > 0 (set on construction;
+        the analyses take a faster path for it).
     """
 
-    __slots__ = ("points", "normals", "friction", "torsion", "model", "center", "scale")
+    __slots__ = ("points", "normals", "friction", "torsion", "model", "center", "scale",
+                 "all_hard")
 
     def __init__(self, points, normals, friction=0.0, model="auto", torsion=0.0, center=None,
                  scale=None):
@@ -147,6 +163,7 @@ class ContactSet:
         for arr in (self.points, self.normals, self.friction, self.torsion, self.model):
             arr.flags.writeable = False
         self.center, self.scale = _reference_hint(center, scale, dim)
+        self.all_hard = _all_hard(self.model, friction, dim)
 
     @classmethod
     def _from_arrays(cls, points, normals, friction, torsion, model, center=None, scale=None):
@@ -156,6 +173,7 @@ class ContactSet:
         self.center, self.scale = center, scale
         for arr in (points, normals, friction, torsion, model):
             arr.flags.writeable = False
+        self.all_hard = _all_hard(model, friction, points.shape[1])
         return self
 
     def __reduce__(self):

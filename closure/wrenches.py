@@ -11,6 +11,7 @@ metrics do, so results carry the c and ρ used.
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -36,8 +37,9 @@ def reference(contacts: ContactSet, center=None, scale=None):
         center = contacts.center
     if scale is None and contacts.scale is not None:
         scale = contacts.scale
+    points = contacts.points
     if center is None:
-        c = contacts.points.sum(axis=0) / k if k else np.zeros(d)
+        c = points.sum(axis=0) / k if k else np.zeros(d)
     else:
         try:
             c = np.asarray(center, dtype=float)
@@ -46,7 +48,8 @@ def reference(contacts: ContactSet, center=None, scale=None):
         if c.shape != (d,) or not np.isfinite(c).all():
             raise ValueError(f"center must be a finite point of shape ({d},), got {np.shape(center)}")
     if scale is None:
-        r = float(np.sqrt(((contacts.points - c) ** 2).sum(axis=1).max())) if k else 0.0
+        r = points - c
+        r = math.sqrt(float(np.einsum("ij,ij->i", r, r).max())) if k else 0.0
         rho = r if r > 1e-12 else 1.0
     else:
         try:

@@ -104,12 +104,15 @@ class PreparedPool:
     def give(self, key, prepared):
         """Return a solver taken (or prepared) for `key` once its caller is done with it."""
         with self._lock:
-            stack = self._idle.pop(key, None) or []
+            stack = self._idle.get(key)
+            if stack is None:
+                stack = self._idle[key] = []
+                while len(self._idle) > self.size:
+                    self._idle.popitem(last=False)
+            else:
+                self._idle.move_to_end(key)
             if len(stack) < self.per_key:
                 stack.append(prepared)
-            self._idle[key] = stack
-            while len(self._idle) > self.size:
-                self._idle.popitem(last=False)
 
     def clear(self):
         """Drop every idle solver."""

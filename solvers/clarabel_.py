@@ -70,23 +70,20 @@ def _solution(program, result, build_time, solve_time):
     status = _STATUS.get(result.status, Status.UNKNOWN)
     x = _vector(result.x, program.n)
     y = _vector(result.z, program.m)
-    if status.is_unbounded:
-        objective = -np.inf
-    elif status.is_infeasible:
-        objective = np.inf
-    else:
+    if status is Status.OPTIMAL or status is Status.OPTIMAL_INACCURATE:
         objective = float(result.obj_val) if x is not None else float("nan")
-    return Solution(
-        status=status, x=x, y=y, objective=objective, backend="clarabel",
-        build_time=build_time, solve_time=solve_time, iterations=int(result.iterations),
-        extras={"status": str(result.status), "solver_time": result.solve_time,
-                "r_prim": result.r_prim, "r_dual": result.r_dual},
-    )
+    else:
+        objective = (-np.inf if status.is_unbounded else np.inf if status.is_infeasible
+                     else float(result.obj_val) if x is not None else float("nan"))
+    return Solution(status, x, y, objective, "clarabel", build_time, solve_time,
+                    result.iterations, {"status": str(result.status),
+                                        "solver_time": result.solve_time,
+                                        "r_prim": result.r_prim, "r_dual": result.r_dual})
 
 
 def _vector(values, size):
-    arr = np.array(values, dtype=float)
-    if arr.shape != (size,) or not math.isfinite(arr @ arr):
+    arr = np.array(values)
+    if arr.shape != (size,) or arr.dtype != np.float64 or not math.isfinite(arr @ arr):
         return finite_or_none(arr, size)
     return arr
 
@@ -144,6 +141,7 @@ class ClarabelPrepared(PreparedSolver):
     @program.setter
     def program(self, value):
         self._program, self._pending = value, {}
+        self._sizes = {"q": value.n, "b": value.m, "A": value.A.nnz}
 
     def _new_solver(self):
         P, cones = _inputs(self.program)
@@ -152,11 +150,11 @@ class ClarabelPrepared(PreparedSolver):
 
     def _vector_update(self, q, A, b):
         """Validated copies of new q, b and A's CSC nonzeros, or None unless all are vectors."""
-        p = self._program
         out = {}
-        for key, value, size in (("q", q, p.n), ("b", b, p.m), ("A", A, p.A.nnz)):
+        for key, value in (("q", q), ("b", b), ("A", A)):
             if value is None:
                 continue
+            size = self._sizes[key]
             if not isinstance(value, np.ndarray) or value.ndim != 1:
                 return None
             if (value.dtype != np.float64 or value.shape[0] != size
