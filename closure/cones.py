@@ -24,7 +24,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .contacts import FRICTIONLESS, HARD, SOFT, ContactSet
+from .contacts import FRICTIONLESS, SOFT, ContactSet
 
 
 def check_cone(cone):
