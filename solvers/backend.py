@@ -71,8 +71,39 @@ class PreparedSolver:
             self.program = self.program.with_data(q=q, A=A, b=b, P=P)
         return self.backend.solve(self.program, self.options)
 
+    def solve_many(self, q=None, b=None, A=None) -> list:
+        """One Solution per row of q (k, n) or b (k, m); A (same pattern), if given, first.
+
+        The other data stay as they are and the program is left with the
+        last row. This version calls `solve` per row; backends whose per-call
+        cost is mostly translation override it.
+        """
+        rows = _stack(q, b, self.program)
+        key = "q" if q is not None else "b"
+        out = []
+        for i, row in enumerate(rows):
+            new = {key: row, "A": A} if i == 0 and A is not None else {key: row}
+            out.append(self.solve(**new))
+        return out
+
     def __repr__(self):
         return f"<prepared {self.program!r} on {self.backend.name} (reuses={self.reuses})>"
+
+
+def _stack(q, b, program):
+    """The rows given to `PreparedSolver.solve_many`, as a checked (k, size) float array."""
+    if (q is None) == (b is None):
+        raise ValueError("solve_many needs exactly one of q and b")
+    name, value, size = ("q", q, program.n) if q is not None else ("b", b, program.m)
+    try:
+        rows = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a (k, {size}) array of numbers") from None
+    if rows.ndim != 2 or rows.shape[1] != size:
+        raise ValueError(f"{name} must be a (k, {size}) array, got shape {rows.shape}")
+    if not np.isfinite(rows).all():
+        raise ValueError(f"{name} must be finite (no NaN or inf)")
+    return rows
 
 
 class PreparedPool:

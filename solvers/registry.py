@@ -1,7 +1,7 @@
 """Backend registry: what is installed, what it solves, which to pick.
 
 Names: the direct backends ``clarabel``, ``highs``, ``osqp``, ``scs``,
-``scipy``; ``qpsolvers:NAME`` for any solver qpsolvers sees; ``cvxpy`` (cvxpy
+``scipy``, ``daqp``; ``qpsolvers:NAME`` for any solver qpsolvers sees; ``cvxpy`` (cvxpy
 picks the solver) and ``cvxpy:NAME`` for any solver cvxpy has installed.
 
 The default order per class below was chosen by measurement: the solver
@@ -31,6 +31,7 @@ DIRECT_BACKENDS = _DIRECT = {
     "osqp": ("solvers.osqp_", "osqp"),
     "scs": ("solvers.scs_", "scs"),
     "scipy": ("solvers.scipy_", "scipy"),
+    "daqp": ("solvers.daqp_", "daqp"),
 }
 
 DEFAULT_ORDER = {

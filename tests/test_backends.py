@@ -238,6 +238,43 @@ def test_prepare_resolves_like_fresh(name, kind):
     _same(name, s, _fresh(name, cv.program), cv)
 
 
+@pytest.mark.parametrize("name,kind", capable((ProgramClass.LP, ProgramClass.SOCP)))
+def test_prepared_solve_many_is_one_solve_per_row(name, kind):
+    # three planted cases sharing A and b, differing in q (refresh "q" keeps A, b and
+    # P): solve_many(q=rows) answers each as a fresh solve does; then, after a new A
+    # given as CSC nonzeros, row by row like solve(q=..., A=...) then solve(q=...)
+    c0 = pb.random_case(kind.value, 0)
+    cases = [c0, pb.refresh(c0, 1, "q"), pb.refresh(c0, 2, "q")]
+    try:
+        prep = solvers.prepare(c0.program, name)
+    except SolverError as exc:
+        if _declared(name, exc):
+            pytest.skip(f"{name}: {exc}")
+        raise
+    sols = prep.solve_many(q=np.array([c.program.q for c in cases]))
+    assert len(sols) == 3
+    for c, s in zip(cases, sols):
+        check_optimum(name, c, s)
+    ca = pb.refresh(c0, 3, "all")  # new A, b and q: b set first, then A with the rows
+    later = [ca, pb.refresh(ca, 5, "q")]
+    prep.solve(b=ca.program.b)
+    sols = prep.solve_many(q=np.array([c.program.q for c in later]), A=ca.program.A.data)
+    for c, s in zip(later, sols):
+        check_optimum(name, c, s)
+
+
+def test_prepared_solve_many_refuses_bad_rows():
+    prep = solvers.prepare(pb.random_case("LP", 0).program, "clarabel")
+    n, m = prep.program.n, prep.program.m
+    for kwargs, word in (({}, "exactly one"), ({"q": np.zeros((2, n)), "b": np.zeros((2, m))},
+                                                "exactly one"),
+                         ({"q": np.zeros(n)}, "array, got shape"), ({"q": np.zeros((2, n + 1))},
+                                                                   "array, got shape"),
+                         ({"b": np.full((1, m), np.nan)}, "finite"), ({"q": [["x"] * n]}, "q")):
+        with pytest.raises(ValueError, match=word):
+            prep.solve_many(**kwargs)
+
+
 @pytest.mark.parametrize("name", [n for n in NAMES if ProgramClass.MILP in BACKENDS[n]])
 def test_prepare_milp_new_costs(name):
     c = pb.MILP_KNAPSACK

@@ -165,10 +165,13 @@ def test_task_resistance_equals_independent_per_vertex_gauges(index):
     c, rho = hand_reference(cs)
     T = cross_polytope(6, 3, rho) * np.array([[1.0], [0.5]]).repeat(6, axis=0)
     hand = hand_gauges(cs, 8, T, c, rho)
-    backends = [b for b in ("clarabel", "highs", "scipy") if b in solvers.available_backends()]
-    for backend in backends:
+    backends = [b for b in ("clarabel", "highs", "scipy", "daqp")
+                if b in solvers.available_backends()]
+    for backend in backends + [None]:
         got = M.task_resistance(cs, T, cone=8, solver=backend)
-        assert got.details["backend"] == backend
+        # the default is DAQP for these LPs when installed
+        expected = backend or ("daqp" if "daqp" in backends else solvers.default_backend("LP"))
+        assert got.details["backend"] == expected
         assert np.allclose(got.details["per_vertex"], hand, rtol=1e-7, atol=0)
         assert abs(got.value - hand.min()) <= 1e-7 * hand.min()
         lo, hi = got.details["bounds"]
@@ -199,7 +202,8 @@ def test_task_resistance_exact_cones_every_socp_backend_and_bounds():
 
 def test_task_resistance_retries_answers_that_fail_the_check(monkeypatch):
     # first settings that stop Clarabel after one iteration: every answer fails the numpy
-    # check and is re-solved with Clarabel's defaults, to the same value
+    # check and is re-solved with Clarabel's defaults, to the same value (iterative
+    # refinement changes these values by ~1e-11), with a dual bound again
     from closure.metrics import task
 
     cs = closed_sphere_grasps(1)[0]
@@ -208,7 +212,26 @@ def test_task_resistance_retries_answers_that_fail_the_check(monkeypatch):
     monkeypatch.setitem(task._FAST_OPTIONS, "clarabel", {"max_iter": 1})
     got = M.task_resistance(cs, T, cone=8, solver="clarabel")
     assert np.allclose(got.details["per_vertex"], ref.details["per_vertex"], rtol=1e-9)
-    assert got.details["bounds"][1] == np.inf  # re-solved vertices carry no dual bound
+    lo, hi = got.details["bounds"]
+    assert lo == got.value and got.value <= hi <= got.value * (1 + 1e-6)
+
+
+def test_task_resistance_falls_back_to_the_gauge_program(monkeypatch):
+    # every polar answer rejected: each vertex is settled on the gauge program (the primal
+    # of the polar one, same value to the solvers' accuracy ~1e-8), which gives no bound
+    from closure.metrics import task
+
+    cs = closed_sphere_grasps(1)[0]
+    T = cross_polytope(6, 3, M.epsilon(cs).scale)
+    ref = M.task_resistance(cs, T, cone=8, solver="clarabel")
+
+    def rejected(W, basis, V, sols):
+        return np.full(V.shape[0], np.nan), np.full(V.shape[0], np.inf)
+
+    monkeypatch.setattr(task, "_polar_answers", rejected)
+    got = M.task_resistance(cs, T, cone=8, solver="clarabel")
+    assert np.allclose(got.details["per_vertex"], ref.details["per_vertex"], rtol=1e-7)
+    assert got.details["bounds"][1] == np.inf
 
 
 def test_task_resistance_of_mixed_models_by_hull_and_row_helpers():
@@ -262,6 +285,80 @@ def test_origin_inside_symmetric_shortcut_agrees_with_qhull():
     shifted = sym + 10.0  # not symmetric, origin outside: qhull decides
     assert not task._origin_inside(shifted)
     assert task._origin_inside(np.vstack([sym, 0.1 * A[:1]]))  # not symmetric, inside
+
+
+def test_polar_program_is_the_dual_of_the_gauge_program():
+    # mixed frictionless / hard / soft contacts, polyhedral and exact cones: for random
+    # task wrenches v the polar program min −v·u, h(u) ≤ 1 has value −γ(v), γ from the
+    # gauge program min Σ normal x, W x = v, x ∈ K solved independently; its duals, with
+    # the SOC tails' signs flipped, are such weights x (W x = v, x ∈ K, Σ normal x = γ)
+    import solvers
+    from closure.certificates import cone_slacks
+    from closure.metrics.base import _Grasp
+    from closure.metrics.task import _gauge_program, _polar_program, _polar_weights
+
+    rng = np.random.default_rng(8)
+    p = rng.normal(size=(6, 3))
+    p /= np.linalg.norm(p, axis=1, keepdims=True)
+    cs = ContactSet(p, -p, friction=[0.0, 0.5, 0.4, 0.6, 0.3, 0.7],
+                    model=["frictionless", "hard", "soft", "hard", "soft", "hard"],
+                    torsion=[0.0, 0.0, 0.1, 0.0, 0.2, 0.0])
+    for cone in ("exact", 6):
+        basis, W = _Grasp(cs, cone).basis(cone)
+        polar, gauge = _polar_program(W, basis), _gauge_program(W, basis)
+        for v in rng.normal(size=(3, 6)):
+            dual = solvers.solve(polar.with_data(q=-v), "clarabel")
+            b = gauge.b.copy()
+            b[:6] = v
+            primal = solvers.solve(gauge.with_data(b=b), "clarabel")
+            assert primal.status.is_optimal and dual.status.is_optimal
+            assert abs(-dual.objective - primal.objective) <= 1e-6 * (1 + primal.objective)
+            x = _polar_weights([dual.y], basis)[0]
+            assert np.allclose(W @ x, v, atol=1e-6)
+            assert cone_slacks(x, basis).min() >= -1e-7
+            assert abs(x[basis.normal].sum() - primal.objective) <= 1e-6 * (1 + primal.objective)
+
+
+def test_task_resistance_on_shared_solvers_and_of_open_grasps():
+    # grasps of one structure share a pooled polar solver: scoring a, b, a again gives the
+    # values of a fresh pool; a grasp that is not closed scores 0, its zero vertices
+    # certified by the rays of the unbounded polar programs (unresisted wrenches)
+    from closure.metrics import task
+
+    a, b = closed_sphere_grasps(2)
+    T = cross_polytope(6, 3, 1.0)
+    task._POLAR_POOL.clear()
+    fresh = [M.task_resistance(g, T, cone=8).details["per_vertex"] for g in (a, b)]
+    again = [M.task_resistance(g, T, cone=8).details["per_vertex"] for g in (a, b, a)]
+    assert np.allclose(again[0], fresh[0], rtol=1e-9) and np.allclose(again[2], fresh[0],
+                                                                        rtol=1e-9)
+    assert np.allclose(again[1], fresh[1], rtol=1e-9)
+    # two antipodal hard fingers on a sphere: no torque about their axis, never closed
+    p = np.array([[1.0, 0, 0], [-1.0, 0, 0]])
+    open_grasp = ContactSet(p, -p, friction=0.5)
+    got = M.task_resistance(open_grasp, T, cone=8)
+    assert got.value == 0.0
+    zero = got.details["per_vertex"] == 0.0
+    assert zero[[3, 9]].all()  # ±(torque about the x axis) cannot be resisted at all
+    import solvers
+    from closure.metrics.base import _Grasp
+
+    basis, W = _Grasp(open_grasp, 8).basis(8)
+    polar = task._polar_program(W, basis)
+    V = T / np.r_[np.ones(3), np.full(3, M.epsilon(open_grasp, cone=8).scale)]
+    sols = [solvers.solve(polar.with_data(q=-v), "daqp") for v in V]
+    t, _ = task._polar_answers(W, basis, V, sols)
+    assert np.array_equal(t[zero], np.zeros(zero.sum()))  # settled by the rays alone
+
+
+def test_symmetric_task_sets():
+    from closure.metrics.task import _symmetric
+
+    E = np.eye(6)
+    assert _symmetric(np.vstack([E, -E])) and _symmetric(np.vstack([-E, E[::-1]]))
+    assert not _symmetric(np.vstack([E, -E[:5]]))
+    assert not _symmetric(np.vstack([E, -E, [[1.0, 2, 3, 4, 5, 6]]]))
+    assert _symmetric(np.vstack([E, -E, [[1.0, 2, 3, 4, 5, 6]], [[-1.0, -2, -3, -4, -5, -6]]]))
 
 
 # ============================================================== min force

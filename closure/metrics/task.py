@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
 
 import numpy as np
 import scipy.sparse as sp
@@ -9,7 +10,7 @@ import scipy.sparse as sp
 import solvers
 from solvers import ConicProgram, Zero
 
-from ..analysis import CERT_TOL, CertificateError, _backend_order, equilibrium
+from ..analysis import CERT_TOL, CertificateError, _backend_order, _singular_values, equilibrium
 from ..certificates import check_unresisted
 from ..programs import cone_list
 from .base import ZERO_TOL, MetricError, Score, _Grasp
@@ -49,6 +50,56 @@ def _gauge_program(W, basis):
     q = basis.normal.astype(float)
     cones = [Zero(d_w)] + cone_list(basis)
     return ConicProgram._trusted(q, A, np.zeros(d_w + N), cones)
+
+
+def _polar_program(W, basis):
+    """min −v·u subject to h(u) ≤ 1: the dual of `_gauge_program` (v set through q).
+
+    h is the support function of `_support`, so the constraint is one row
+    per generator, w_e·u ≤ 1 (≤ 0 for a generator without a normal
+    component), and per SOC block (c, a) the cone (1 − g₀·u, G_aᵀu) ∈ SOC
+    (A rows g₀ᵀ and −G_aᵀ): d_w variables, one row per column of W. Its
+    value is −γ(v) (strong duality of the gauge, whose program is strictly
+    feasible when the grasp is closed); its duals y on the rows, with the
+    sign of every SOC block's tail flipped (`_polar_weights`), are weights
+    x ∈ K with W x = v, the gauge program's answer.
+    """
+    d_w, N = W.shape
+    indices, indptr = _dense_pattern(N, d_w)
+    A = sp.csc_matrix((_polar_values(W, basis), indices.copy(), indptr.copy()), shape=(N, d_w))
+    return ConicProgram._trusted(np.zeros(d_w), A, basis.normal.astype(float), cone_list(basis))
+
+
+def _polar_values(W, basis):
+    """The CSC nonzeros of the polar program's A (full pattern, column by column)."""
+    values = np.array(W)
+    if basis.soc_sizes:
+        values[:, _block_tails(basis)] *= -1.0
+    return values.ravel()
+
+
+@lru_cache(maxsize=64)
+def _dense_pattern(rows, cols):
+    """CSC indices and indptr of a full rows × cols matrix (read-only)."""
+    indices = np.tile(np.arange(rows, dtype=np.int32), cols)
+    indptr = np.arange(0, rows * cols + 1, rows, dtype=np.int32)
+    indices.flags.writeable = indptr.flags.writeable = False
+    return indices, indptr
+
+
+def _block_tails(basis):
+    """The columns of SOC blocks other than their first (axis) column."""
+    tail = ~basis.normal
+    tail[:basis.n_nonneg] = False
+    return tail
+
+
+def _polar_weights(Y, basis):
+    """Gauge weights x (rows) from the polar program's duals y (rows)."""
+    X = np.array(Y, dtype=float)
+    if basis.soc_sizes:
+        X[:, _block_tails(basis)] *= -1.0
+    return X
 
 
 def _gauge_answer(W, basis, v, sol):
@@ -109,9 +160,12 @@ def _check_gauges(W, basis, V, X, U):
     Returns (t, ok, t_upper); t_upper is inf where there is no useful dual bound.
     """
     scale = 1.0 + np.abs(V).max(axis=1)
-    total = X[:, basis.normal].sum(axis=1)
-    residual = np.linalg.norm(X @ W.T - V, axis=1)
-    slack = _row_slacks(X, basis).min(axis=1, initial=0.0)
+    total = X @ basis.normal.astype(float)
+    R = X @ W.T
+    R -= V
+    residual = np.sqrt(np.einsum("ij,ij->i", R, R))
+    slacks = X if not basis.soc_sizes and basis.n_nonneg == X.shape[1] else _row_slacks(X, basis)
+    slack = slacks.min(axis=1, initial=0.0)
     ok = (total > 0) & (residual <= 1e-6 * scale) & (slack >= -1e-7 * scale)
     with np.errstate(divide="ignore", invalid="ignore"):
         t = np.where(ok, 1.0 / np.where(ok, total, 1.0), np.nan)
@@ -124,6 +178,19 @@ def _check_gauges(W, basis, V, X, U):
     return t, ok, upper
 
 
+def _symmetric(T):
+    """Whether −v is a row of T, to 1e-12·max|T|, for every row v.
+
+    Rows and negated rows are sorted lexicographically and compared in
+    order; rows that are negatives only up to rounding may sort apart and
+    then count as not symmetric (the caller falls back to a hull).
+    """
+    neg = -T
+    a = T[np.lexsort(T.T[::-1])]
+    b = neg[np.lexsort(neg.T[::-1])]
+    return bool(np.abs(a - b).max() <= 1e-12 * np.abs(T).max())
+
+
 def _origin_inside(T):
     """Whether the origin is strictly inside conv(rows of T) (then t·T ⊂ GWS forces closure).
 
@@ -133,13 +200,10 @@ def _origin_inside(T):
     qhull decides.
     """
     k, d = T.shape
-    if 2 * d <= k <= 256:
-        size = float(np.abs(T).max())
-        pair = np.abs(T[:, None, :] + T[None, :, :]).max(axis=2) <= 1e-12 * size
-        if pair.any(axis=1).all():
-            sv = np.linalg.svd(T, compute_uv=False)
-            if sv[-1] > 1e-9 * sv[0]:
-                return True
+    if 2 * d <= k and _symmetric(T):
+        sv = _singular_values(T)
+        if sv[-1] > 1e-9 * sv[0]:
+            return True
     try:
         h, _, _ = convex_hull(T)
     except MetricError:
@@ -250,62 +314,118 @@ def _task_resistance(g, task_vertices, method="lp"):
     return g.score(value, "task_resistance", **details)
 
 
-#: backend settings for the per-vertex re-solves, tried first (the answers are
+#: backend settings for the per-vertex solves, tried first (the answers are
 #: re-checked in numpy, and re-solved with the backend's defaults when they fail):
 #: Clarabel's iterative refinement costs ~40% of these tiny solves and changes
 #: their values by ~1e-11 (measured in benchmarks/metrics_speed.py)
-_FAST_OPTIONS = {"clarabel": {"iterative_refinement_enable": False}}
+_FAST_OPTIONS = {"clarabel": {"iterative_refinement_enable": False, "equilibrate_enable": False,
+                              "presolve_enable": False}}
+
+
+def _polar_answers(W, basis, V, sols):
+    """(t, t_upper) of the polar programs' answers for the rows of V; nan where one fails.
+
+    Optimal answers are checked together (`_check_gauges`, the weights from
+    the duals, the upper bound from u); an unbounded one gives t_j = 0 when
+    its ray d makes u = −d an unresisted wrench with u·v_j < 0.
+    """
+    k = V.shape[0]
+    out = np.full(k, np.nan)
+    upper = np.full(k, np.inf)
+    good = [j for j, s in enumerate(sols)
+            if s.status.is_optimal and s.x is not None and s.y is not None]
+    if good:
+        X = _polar_weights([sols[j].y for j in good], basis)
+        U = np.array([sols[j].x for j in good])
+        t, ok, up = _check_gauges(W, basis, V[good], X, U)
+        idx = np.asarray(good)[ok]
+        out[idx] = t[ok]
+        upper[idx] = up[ok]
+    for j, sol in enumerate(sols):
+        if sol.status.is_unbounded and sol.x is not None:
+            cert, _ = check_unresisted(W, basis, -sol.x, 0.0, CERT_TOL)
+            if cert is not None and float(cert.wrench @ V[j]) < 0:
+                out[j] = upper[j] = 0.0
+    return out, upper
+
+
+def _polar_backend(kind, solver):
+    """The backend of the polar programs: the user's, else DAQP for LPs when installed.
+
+    DAQP (an active-set method on dense data) solves these d_w-variable LPs
+    exactly in ~15 µs where an interior-point solver needs ~55 µs
+    (benchmarks/metrics_speed.py); SOCPs go to the default backend.
+    """
+    if solver is not None:
+        return solver
+    if kind is solvers.ProgramClass.LP and _has_daqp():
+        return "daqp"
+    return solvers.default_backend(kind)
+
+
+@lru_cache(maxsize=1)
+def _has_daqp():
+    try:
+        solvers.get_backend("daqp")
+    except solvers.SolverError:
+        return False
+    return True
+
+
+#: prepared polar-program solvers, shared by grasps of one structure (only A's
+#: numbers and q change between them; see `closure.analysis._pooled_margin`)
+_POLAR_POOL = solvers.PreparedPool(size=16, per_key=2)
 
 
 def _gauge_values(g, V):
     """t_j = 1/γ(v_j) for the rows of V, on one prepared solver; (t, backend, t_upper).
 
-    All vertices are solved first and checked together (`_check_gauges`);
-    a vertex whose answer fails is re-solved with the backend's default
-    settings, then by the next backends of `_backend_order`, with the
-    infeasible case settled by its Farkas certificate (`_gauge_answer`).
+    Every vertex's polar program (`_polar_program`, only q = −v_j changes)
+    is solved first, on a solver shared with the grasps of the same
+    structure, and all answers are checked together (`_polar_answers`).
+    A vertex whose answer fails is re-solved with the first backend's
+    default settings, then on the gauge program itself by the backends of
+    `_backend_order`, the infeasible case settled by its Farkas certificate
+    (`_gauge_answer`).
     """
     basis, W = g.basis(g.cone)
     d_w = W.shape[0]
-    program = _gauge_program(W, basis)
-    order = _backend_order(program.kind, g.solver)
-    fast = _FAST_OPTIONS.get(order[0], {})
-    prepared = solvers.prepare(program, order[0], **fast)
-    k = V.shape[0]
-    b = program.b.copy()
-    sols = []
-    for v in V:
-        b[:d_w] = v
-        sols.append(prepared.solve(b=b.copy()))
-    good = [j for j, s in enumerate(sols) if s.status.is_optimal and s.x is not None]
-    out = np.full(k, np.nan)
-    upper = np.full(k, np.inf)
-    if good:
-        X = np.array([sols[j].x for j in good])
-        U = None
-        if all(sols[j].y is not None for j in good):
-            U = -np.array([sols[j].y[:d_w] for j in good])
-        t, ok, up = _check_gauges(W, basis, V[good], X, U)
-        idx = np.asarray(good)[ok]
-        out[idx] = t[ok]
-        upper[idx] = up[ok]
-    retry = [(order[0], {})] if fast else []
-    retry += [(name, {}) for name in order[1:]]
-    for j in np.flatnonzero(np.isnan(out)):
-        v = V[j]
-        value = _gauge_answer(W, basis, v, sols[j])
-        b[:d_w] = v
-        for name, options in retry:
-            if value is not None:
-                break
-            value = _gauge_answer(W, basis, v, solvers.solve(program.with_data(b=b), name,
-                                                             **options))
-        if value is None:
-            raise CertificateError(f"no backend of {list(order)} gave a checkable answer for "
-                                   f"task wrench {j}")
-        out[j] = value
-        upper[j] = value if value == 0.0 else np.inf
-    return out, order[0], upper
+    kind = solvers.ProgramClass.LP if basis.is_polyhedral else solvers.ProgramClass.SOCP
+    first = _polar_backend(kind, g.solver)
+    key = (first, d_w, basis.normal.tobytes(), basis.n_nonneg, basis.soc_sizes)
+    prepared = _POLAR_POOL.take(key)
+    if prepared is None:
+        prepared = solvers.prepare(_polar_program(W, basis), first,
+                                   **_FAST_OPTIONS.get(first, {}))
+        sols = prepared.solve_many(q=-V)
+    else:
+        sols = prepared.solve_many(q=-V, A=_polar_values(W, basis))
+    _POLAR_POOL.give(key, prepared)
+    out, upper = _polar_answers(W, basis, V, sols)
+    missing = np.flatnonzero(np.isnan(out))
+    if missing.size:
+        polar = _polar_program(W, basis)
+        program = _gauge_program(W, basis)
+        order = [name for name in _backend_order(program.kind, g.solver)
+                 if program.kind in solvers.get_backend(name).classes]
+        for j in missing:
+            v = V[j]
+            t, up = _polar_answers(W, basis, v[None, :], [solvers.solve(polar.with_data(q=-v),
+                                                                        first)])
+            value, upper[j] = float(t[0]), float(up[0])
+            b = program.b.copy()
+            b[:d_w] = v
+            for name in order:
+                if not np.isnan(value):
+                    break
+                value = _gauge_answer(W, basis, v, solvers.solve(program.with_data(b=b), name))
+                value = np.nan if value is None else value
+                upper[j] = value if value == 0.0 else np.inf
+            if np.isnan(value):
+                raise CertificateError(f"no backend of {[first] + order} gave a checkable "
+                                       f"answer for task wrench {j}")
+            out[j] = value
+    return out, first, upper
 
 
 def min_force_for(contacts, wrench, cone="exact", center=None, scale=None, solver=None) -> Score:

@@ -1,0 +1,293 @@
+"""DAQP, the dual active-set solver of Arnström, Bemporad and Axehill (IEEE TAC 2022),
+called through its own Python API (no qpsolvers in the path).
+
+DAQP works on dense data and is the fastest backend for small LPs and QPs
+(a handful of variables, tens of rows), such as the gauge programs of
+`closure.metrics.task_resistance`: its answers are vertices of the active
+set, not interior-point approximations. Translation: a Zero row becomes
+``b ≤ a·x ≤ b`` (DAQP's equality sense 5), a NonNeg row ``a·x ≤ b``; P goes
+in dense. LPs (P = 0) go through DAQP's proximal-point iterations, whose
+dual drift this module turns off by default (``eta_prox=1e-12``, as
+qpsolvers does; the user's value wins).
+
+Conventions of this backend:
+
+- Duals: DAQP's multipliers λ (H x + f + Aᵀλ = 0, λ ≥ 0 on active upper
+  bounds) already are Clarabel's ``y``.
+- INFEASIBLE (DAQP's exit flag −1) comes without a Farkas certificate
+  (``y`` is None). UNBOUNDED (−3) comes with a ray when a second DAQP solve
+  of the recession LP (min qᵀd, Zero rows · d = 0, NonNeg rows · d ≤ 0,
+  ‖d‖∞ ≤ 1, P d = 0) finds one that `unbounded_ray` accepts, else ``x`` is None.
+- ``solve_time`` is DAQP's own setup and solve time (``info``), the wall time
+  of the call minus that being ``build_time`` with the dense translation.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import daqp
+import numpy as np
+
+from .backend import Backend, PreparedSolver, _stack, perf_counter, unbounded_ray
+from .errors import SolverError
+from .options import native_options
+from .program import ProgramClass, _dense_vector
+from .solution import Solution, Status
+
+_STATUS = {
+    1: Status.OPTIMAL,
+    2: Status.OPTIMAL,          # optimal with soft constraints relaxed (none are made here)
+    -1: Status.INFEASIBLE,
+    -2: Status.NUMERICAL_ERROR,  # cycling
+    -3: Status.UNBOUNDED,
+    -4: Status.ITERATION_LIMIT,
+    -5: Status.NUMERICAL_ERROR,  # P not positive semidefinite
+    -6: Status.NUMERICAL_ERROR,  # initial working set overdetermined
+}
+_EQUALITY = 5
+_DEFAULTS = {"eta_prox": 1e-12}
+#: DAQP's stand-in for an absent bound
+_INF = 1e30
+
+
+@lru_cache(maxsize=1)
+def _known_settings():
+    return frozenset(daqp.Model().settings)
+
+
+def _settings(options):
+    """DAQP's settings from the options (common names translated); unknown ones raise."""
+    settings = dict(_DEFAULTS)
+    settings.update(native_options("daqp", options))
+    unknown = sorted(set(settings) - _known_settings())
+    if unknown:
+        raise SolverError(f"unknown DAQP setting(s) {', '.join(map(repr, unknown))}; "
+                          f"known: {', '.join(sorted(_known_settings()))}", "daqp")
+    return settings
+
+
+class _Dense:
+    """The program in DAQP's form: H, f, A, upper and lower bounds, senses."""
+
+    def __init__(self, program):
+        n = program.n
+        self.lp = program.P is None
+        self.H = np.zeros((n, n)) if self.lp else program.P.toarray()
+        self.A = program.A.toarray()
+        zero = program.row_kind == 0
+        self.sense = np.where(zero, _EQUALITY, 0).astype(np.int32)
+        self.zero = zero
+        self.set_b(program.b)
+        self.f = np.array(program.q, dtype=float)
+
+    def set_b(self, b):
+        self.upper = np.array(b, dtype=float)
+        self.lower = np.where(self.zero, self.upper, -_INF)
+
+
+class _Scatter:
+    """Writes the CSC nonzeros of a fixed pattern into a new dense matrix."""
+
+    def __init__(self, A):
+        self.shape = A.shape
+        self.rows = A.indices
+        self.cols = np.repeat(np.arange(A.shape[1]), np.diff(A.indptr))
+
+    def __call__(self, values):
+        out = np.zeros(self.shape)
+        out[self.rows, self.cols] = values
+        return out
+
+
+def _call(dense, settings):
+    try:
+        x, _, flag, info = daqp.solve(dense.H, dense.f, dense.A, dense.upper, dense.lower,
+                                      dense.sense, **settings)
+    except (TypeError, ValueError) as exc:
+        raise SolverError(f"DAQP rejected its settings or data: {exc}", "daqp") from exc
+    return x, int(flag), info
+
+
+class _Workspace:
+    """A `daqp.Model` set up on a `_Dense` program: new f or bounds re-solve warm.
+
+    Its `solve` has `_call`'s signature; it re-runs the setup only when the
+    dense data object was replaced (new A or P).
+    """
+
+    def __init__(self, settings):
+        self.model = daqp.Model()
+        self.model.settings = {**self.model.settings, **settings}
+        self.dense = self.A = self.f = self.upper = None
+
+    def __call__(self, dense, settings):
+        try:
+            if dense is not self.dense or dense.A is not self.A:
+                flag, _ = self.model.setup(dense.H, dense.f, dense.A, dense.upper, dense.lower,
+                                           dense.sense)
+                if flag < 0:
+                    return None, int(flag), {"setup_time": 0.0, "solve_time": 0.0,
+                                             "iterations": 0, "nodes": 0, "lam": None}
+                self.dense, self.A, self.f, self.upper = dense, dense.A, dense.f, dense.upper
+            else:
+                if dense.f is not self.f:
+                    self.model.update(f=dense.f)
+                    self.f = dense.f
+                if dense.upper is not self.upper:
+                    self.model.update(bupper=dense.upper, blower=dense.lower)
+                    self.upper = dense.upper
+            x, _, flag, info = self.model.solve()
+        except (TypeError, ValueError) as exc:
+            raise SolverError(f"DAQP rejected its data: {exc}", "daqp") from exc
+        return x, int(flag), info
+
+
+def _ray(program, dense, settings):
+    """A checked ray of an unbounded program from DAQP's recession LP, or None."""
+    n = program.n
+    rows = [dense.A]
+    senses = [dense.sense]
+    if program.P is not None:
+        rows.append(dense.H)
+        senses.append(np.full(n, _EQUALITY, dtype=np.int32))
+    A = np.vstack(rows)
+    recession = _Dense.__new__(_Dense)
+    recession.H, recession.f, recession.A = np.zeros((n, n)), dense.f, A
+    recession.sense = np.concatenate([np.zeros(n, dtype=np.int32)] + senses)
+    # the first n bounds are DAQP's simple bounds |d_j| ≤ 1, then the rows with right side 0
+    zero_rows = np.concatenate([dense.zero] + ([np.ones(n, bool)] if program.P is not None else []))
+    recession.upper = np.concatenate([np.ones(n), np.zeros(A.shape[0])])
+    recession.lower = np.concatenate([-np.ones(n), np.where(zero_rows, 0.0, -_INF)])
+    x, flag, _ = _call(recession, settings)
+    if _STATUS.get(flag) is not Status.OPTIMAL:
+        return None
+    return unbounded_ray(program, np.array(x, dtype=float))
+
+
+def _solution(program_now, dense, settings, t0, call=_call):
+    """The Solution of one DAQP call; `program_now()` gives the program (for a ray)."""
+    x, flag, info = call(dense, settings)
+    status = _STATUS.get(flag, Status.UNKNOWN)
+    solve_time = info["setup_time"] + info["solve_time"]
+    y = None
+    if status is Status.OPTIMAL:
+        y = info["lam"]
+        objective = float(dense.f @ x) if dense.lp else float(dense.f @ x + 0.5 * x @ dense.H @ x)
+        if not (math.isfinite(objective) and math.isfinite(x @ x) and math.isfinite(y @ y)):
+            status, x, y, objective = Status.NUMERICAL_ERROR, None, None, float("nan")
+    elif status is Status.UNBOUNDED:
+        x = _ray(program_now(), dense, settings)
+        objective = -np.inf
+    else:
+        x = None
+        objective = np.inf if status is Status.INFEASIBLE else float("nan")
+    build = max(0.0, (perf_counter() - t0) - solve_time)
+    return Solution(status, x, y, objective, "daqp", build, solve_time, info["iterations"],
+                    {"exitflag": flag, "nodes": info["nodes"]})
+
+
+class DaqpBackend(Backend):
+    name = "daqp"
+    classes = frozenset({ProgramClass.LP, ProgramClass.QP})
+
+    def solve(self, program, options):
+        self.check_class(program)
+        t0 = perf_counter()
+        return _solution(lambda: program, _Dense(program), _settings(options), t0)
+
+    def prepare(self, program, options):
+        return DaqpPrepared(self, program, options)
+
+
+class DaqpPrepared(PreparedSolver):
+    """Keeps one DAQP workspace (`daqp.Model`) and swaps in new q and b.
+
+    New q and b are passed with `daqp.Model.update`, and the solve starts
+    from the previous active set; new A or P set the workspace up again.
+    New q and b given as finite float vectors of the right length are used
+    as they are (`program` is brought up to date when read); anything else
+    goes through `ConicProgram.with_data` and its checks.
+    """
+
+    reuses = True
+
+    def __init__(self, backend, program, options):
+        super().__init__(backend, program, options)
+        self._settings = _settings(options)
+        self._dense = _Dense(program)
+        self._workspace = _Workspace(self._settings)
+        self._scatter = None
+
+    @property
+    def program(self):
+        if self._pending:
+            self._program = self._program.with_data(**self._pending)
+            self._pending = {}
+        return self._program
+
+    @program.setter
+    def program(self, value):
+        self._program, self._pending = value, {}
+
+    def solve(self, q=None, A=None, b=None, P=None):
+        t0 = perf_counter()
+        dense = self._dense
+        if P is not None or not (A is None or self._is_values(A, "A")):
+            self.program = self.program.with_data(q=q, A=A, b=b, P=P)
+            dense = self._dense = _Dense(self._program)
+            self._scatter = None
+        else:
+            self._set(q=q, b=b, A=A)
+        return _solution(lambda: self.program, dense, self._settings, t0, self._workspace)
+
+    def _sizes(self, key):
+        p = self._program
+        return {"q": p.n, "b": p.m, "A": p.A.nnz}[key]
+
+    def _is_values(self, value, key):
+        """Whether `value` is a finite float vector of the right length (used as it is)."""
+        return (isinstance(value, np.ndarray) and value.shape == (self._sizes(key),)
+                and value.dtype == np.float64 and math.isfinite(value @ value))
+
+    def _set(self, **new):
+        dense = self._dense
+        for key, value in new.items():
+            if value is None:
+                continue
+            if not self._is_values(value, key):
+                value = _dense_vector(value, key, self._sizes(key))
+            value = value.copy()
+            self._pending[key] = value
+            if key == "q":
+                dense.f = value
+            elif key == "b":
+                dense.set_b(value)
+            else:
+                if self._scatter is None:
+                    self._scatter = _Scatter(self._program.A)
+                dense.A = self._scatter(value)
+
+    def solve_many(self, q=None, b=None, A=None):
+        """One Solution per row of q or b (after a new A), checked once, solved in one loop."""
+        rows = _stack(q, b, self._program)
+        if A is not None:
+            if not self._is_values(A, "A"):
+                return super().solve_many(q=q, b=b, A=A)
+            self._set(A=A)
+        dense, key = self._dense, "q" if q is not None else "b"
+        out = []
+        for row in rows:
+            t0 = perf_counter()
+            self._pending[key] = row
+            if key == "q":
+                dense.f = row
+            else:
+                dense.set_b(row)
+            out.append(_solution(lambda: self.program, dense, self._settings, t0,
+                                 self._workspace))
+        return out
+
+
+BACKEND = DaqpBackend()
