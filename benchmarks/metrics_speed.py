@@ -16,11 +16,12 @@ inward normals) with 8-edge cones, prints the median time per grasp of:
   min(−b) (what the unmerged first try saves);
 
 with a check that the values agree; then the program-based metrics per grasp:
-``margin`` (LP, 8 edges), ``task_resistance`` with the cross-polytope (12 LPs
-on one prepared solver; also the LP-free ``method="hull"``), ``min_force_for``
+``margin`` (LP, 8 edges), ``task_resistance`` with the cross-polytope (12 polar
+LPs on one prepared solver: DAQP, the default, and Clarabel; also the LP-free
+``method="hull"``), ``min_force_for``
 gravity (LP), their exact-cone SOCP versions, and ``evaluate`` with the
-default metrics; then two alternatives to the 12 gauge LPs of task_resistance:
-the same on a prepared HiGHS (warm-started dual simplex, only b changes) and
+default metrics; then two alternatives to the 12 polar LPs of task_resistance:
+the same on a prepared HiGHS (warm-started dual simplex, only q changes) and
 one block program for all vertices (`block_task_program`, solve time only).
 
     python -m benchmarks.metrics_speed [--grasps 30] [--repeat 5] [--baseline-grasps N]
@@ -199,8 +200,10 @@ def main(argv=None):
     tasks = {id(g): cross(g) for g in grasps}
     lp_rows = [
         ("margin (cone=8, LP)", lambda g: M.margin(g, cone=8)),
-        ("task_resistance, cross-polytope (cone=8, 12 LPs)",
+        ("task_resistance, cross-polytope (cone=8, 12 LPs, default: daqp)",
          lambda g: M.task_resistance(g, tasks[id(g)], cone=8)),
+        ("task_resistance, cross-polytope (cone=8, 12 LPs, clarabel)",
+         lambda g: M.task_resistance(g, tasks[id(g)], cone=8, solver="clarabel")),
         ("task_resistance, cross-polytope (cone=8, method='hull')",
          lambda g: M.task_resistance(g, tasks[id(g)], cone=8, method="hull")),
         ("min_force_for gravity (cone=8, LP)", lambda g: M.min_force_for(g, w_gravity, cone=8)),

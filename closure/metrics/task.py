@@ -222,25 +222,32 @@ def task_resistance(contacts, task_vertices, cone="exact", center=None, scale=No
         γ(v) = min {Σ normal forces of x : W x = v, x ∈ K}
 
     (γ, the gauge of the GWS, is one LP for polyhedral cones and one SOCP for
-    exact ones; γ(v) infeasible ⇒ t_j = 0). The programs
+    exact ones; γ(v) infeasible ⇒ t_j = 0). Each γ(v_j) is computed as the
+    value of its dual, the polar program over the wrench directions u,
+
+        γ(v) = max {v·u : h(u) ≤ 1},   h(u) = max {u·W x : x ∈ K, Σ normal ≤ 1}
+             = max(0, max_generators w_e·u, max_SOC blocks g₀·u + ‖G_aᵀu‖)
+
+    (`_polar_program`: d_w variables, one row per column of W), whose
+    programs for the different vertices differ only in q = −v_j: one
+    prepared solver answers them all (DAQP for LPs when installed, which
+    re-solves warm from the last active set; otherwise the default
+    backend, Clarabel without iterative refinement first), and grasps of
+    one structure share it. Each answer carries both bounds, re-checked in
+    numpy together: the duals x_j of the rows are gauge weights, and pass
+    when W x_j = v_j (to 1e-6·(1 + ‖v_j‖∞)) with cone slacks
+    ≥ −1e-7·(1 + ‖v_j‖∞): t_j = 1/Σ_normal x_j is then reached by the
+    forces x_j/Σ_normal x_j; the solution u_j bounds t_j from above,
+    whatever the solver's accuracy, by weak duality: γ(v) ≥ u·v / h(u), so
+    t* ≤ min_j h(u_j) / (u_j·v_j), reported in ``details["bounds"]``. An
+    unbounded polar program gives t_j = 0 through its ray d (u = −d has
+    Wᵀu ∈ K* and u·v_j < 0: an unresisted wrench). An answer that fails is
+    re-solved with the backend's defaults, then on the gauge program
 
         minimize Σ_normal x   subject to   W x = v_j,   x ∈ K
 
-    differ only in b, so one `solvers.prepare`d solver is re-used (with
-    Clarabel, without iterative refinement first). All answers are then
-    re-checked in numpy together: an optimal x_j must have W x_j = v_j
-    (to 1e-6·(1 + ‖v_j‖∞)) and cone slacks ≥ −1e-7·(1 + ‖v_j‖∞), and gives
-    t_j = 1/Σ_normal x_j, the t reached by the forces x_j/Σ_normal x_j.
-    Its dual answer u_j (the multipliers of W x = v_j) bounds t_j from
-    above, whatever the solver's accuracy, by weak duality of the gauge:
-
-        γ(v) ≥ u·v / h(u),   h(u) = max {u·W x : x ∈ K, Σ normal ≤ 1}
-             = max(0, max_generators w_e·u, max_SOC blocks g₀·u + ‖G_aᵀu‖),
-
-    so t* ≤ min_j h(u_j) / (u_j·v_j), reported in ``details["bounds"]``. An
-    answer that fails is re-solved with the backend's defaults, then by the
-    next backends; an infeasible answer counts through its Farkas
-    certificate u (Wᵀu ∈ K*, u·v < 0).
+    by the backends of the default order, an infeasible one counting
+    through its Farkas certificate u (Wᵀu ∈ K*, u·v < 0).
 
     (One program for all vertices instead, max t subject to
     W x_j = t v_j, Σ_normal x_j ≤ 1, x_j ∈ K for every j, has the same
@@ -275,7 +282,8 @@ def task_resistance(contacts, task_vertices, cone="exact", center=None, scale=No
         ``details["per_vertex"]`` holds the t_j (inf for a zero task
         wrench); with ``method="lp"``, ``details["bounds"]`` is the
         interval (t*, t*⁺) with t*⁺ = min_j h(u_j)/(u_j·v_j) the dual
-        bound above (inf when the backend returns no duals).
+        bound above (inf for vertices settled on the gauge program).
+        ``details["backend"]`` is the backend of the polar programs.
     """
     g = _Grasp(contacts, cone, center, scale, solver)
     return _task_resistance(g, task_vertices, method)
