@@ -31,6 +31,10 @@ from .wrenches import basis_wrenches, reference
 RANK_TOL = 1e-9
 #: allowed dual-cone violation of a unit unresisted-wrench direction
 CERT_TOL = 1e-6
+#: a margin s may exceed the smallest interior slack of its own internal force
+#: (unit normal total), the margin that force reaches, by at most this × (1 + |s|):
+#: honest answers stay below 2e-5 (OSQP; Clarabel 1e-8, simplex 1e-16)
+MARGIN_CHECK = 1e-4
 
 
 class CertificateError(RuntimeError):
@@ -259,6 +263,9 @@ def _interpret_margin(contacts, basis, W, sol, sigma_min, rank_tol, common, opti
             cert, why = check_internal_force(W, basis, sol.x[:N], sigma_min, rank_tol)
             if cert is None:
                 return None, f"margin {s:.3g} but certificate fails: {why}"
+            if s - cert.slack > MARGIN_CHECK * (1.0 + abs(s)):
+                return None, (f"margin {s:.6g} above the {cert.slack:.6g} its internal force "
+                              f"reaches")
             forces, torsion = contact_forces(contacts, basis, cert.weights)
             return ClosureResult(True, s, forces, torsion, cert, sol, backend=sol.backend,
                                  **common), ""

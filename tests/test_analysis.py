@@ -382,6 +382,30 @@ def test_bad_solver_answer_is_retried_with_another_backend(monkeypatch):
     assert_closed_certificate(res, cs)
 
 
+def test_margin_above_what_its_forces_reach_is_retried(monkeypatch):
+    # three hard fingers at 120° on a sphere, μ = 0.5: equal normal forces of 1/3 are an
+    # internal force (the normals sum to 0 and pass through the centre) with margin 1/3,
+    # the optimum (frictional components only lower a block's c − ‖a‖). An answer giving
+    # exactly that force but claiming s = 1 passes the internal-force check and must
+    # still be refused for its margin, then answered by the next backend
+    cs = examples.sphere_three(0.5)
+
+    def overclaim(n, backend):
+        x = np.zeros(n)
+        x[0:n - 1:3] = 1.0 / 3.0
+        x[-1] = 1.0
+        return solvers.Solution(solvers.Status.OPTIMAL, x, None, -1.0, backend)
+
+    monkeypatch.setattr(analysis, "_pooled_margin", lambda W, basis, name, options: overclaim(
+        W.shape[1] + 1, name))
+    real_solve = solvers.solve
+    monkeypatch.setattr(solvers, "solve", lambda p, backend=None, **o: (
+        overclaim(p.n, backend) if backend == "clarabel" else real_solve(p, backend, **o)))
+    res = force_closure(cs, solver="clarabel")
+    assert res.backend != "clarabel" and res.closed
+    assert np.isclose(res.margin, 1 / 3, atol=1e-6)
+
+
 def test_bad_solver_answers_everywhere_raise(monkeypatch):
     real = solvers.solve
     monkeypatch.setattr(solvers, "solve",
