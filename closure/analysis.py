@@ -5,7 +5,9 @@ polyhedral basis of exactly d_w + 1 generators, from the null space of the
 wrench matrix) and carries a certificate re-checked in numpy
 (`closure.certificates`) before it is returned. A backend whose answer fails
 the check is replaced by another; when none passes, `CertificateError` says
-why.
+why. A closed answer's margin s must also be backed by its internal force:
+s may exceed the smallest interior slack of that force (with unit normal
+total) by at most `MARGIN_CHECK`·(1 + |s|).
 """
 
 from __future__ import annotations
