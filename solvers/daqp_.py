@@ -2,9 +2,11 @@
 called through its own Python API (no qpsolvers in the path).
 
 DAQP works on dense data and is the fastest backend for small LPs and QPs
-(a handful of variables, tens of rows), such as the gauge programs of
-`closure.metrics.task_resistance`: its answers are vertices of the active
-set, not interior-point approximations. Translation: a Zero row becomes
+(a handful of variables, tens of rows), such as the polar programs of
+`closure.metrics.task_resistance` (~7 µs each against ~55 µs for
+Clarabel): its answers are vertices of the active set, not interior-point
+approximations. Not a default for any program class: it has no Farkas
+certificates, and dense data do not scale. Translation: a Zero row becomes
 ``b ≤ a·x ≤ b`` (DAQP's equality sense 5), a NonNeg row ``a·x ≤ b``; P goes
 in dense. LPs (P = 0) go through DAQP's proximal-point iterations, whose
 dual drift this module turns off by default (``eta_prox=1e-12``, as
@@ -113,8 +115,8 @@ def _call(dense, settings):
 class _Workspace:
     """A `daqp.Model` set up on a `_Dense` program: new f or bounds re-solve warm.
 
-    Its `solve` has `_call`'s signature; it re-runs the setup only when the
-    dense data object was replaced (new A or P).
+    Called like `_call`; it runs the setup again only when the dense data
+    object or its A was replaced (new A or P).
     """
 
     def __init__(self, settings):

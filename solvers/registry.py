@@ -11,9 +11,11 @@ benchmarks/results/REPORT.md, reading in benchmarks/README.md). The first
 entry answers every program; the next ones are the fallbacks of the closure
 API when an answer fails its certificate check, so they are ordered by how
 often their answers validate, then by speed: for QPs SCS (100% validated at
-default settings) and HiGHS before OSQP (75%). Only direct backends give
-infeasibility certificates every time, so qpsolvers backends (PIQP is the
-fastest on large closure LPs) are not defaults.
+default settings) and HiGHS before OSQP (75%). Only the direct backends but
+DAQP give infeasibility certificates every time, so qpsolvers backends (PIQP
+is the fastest on large closure LPs) and DAQP (dense, no Farkas vectors;
+the fastest on tiny LPs, which `closure.metrics.task_resistance` picks it
+for) are not defaults.
 """
 
 from __future__ import annotations
