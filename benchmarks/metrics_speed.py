@@ -214,8 +214,17 @@ def main(argv=None):
          lambda g: M.min_force_for(g, w_gravity, cone="exact")),
         ("evaluate, default metrics (cone=8)", lambda g: M.evaluate(g, cone=8)),
     ]
+    gap = 0.0  # the default (DAQP) against Clarabel, vertex by vertex
+    for g in grasps:
+        a = M.task_resistance(g, tasks[id(g)], cone=8).details["per_vertex"]
+        b = M.task_resistance(g, tasks[id(g)], cone=8, solver="clarabel").details["per_vertex"]
+        both = (a > 0) & (b > 0)
+        gap = max(gap, float(np.max(np.abs(a - b)[both] / b[both], initial=0.0)))
+        gap = max(gap, float(np.any((a > 0) != (b > 0))))
+    notes = {"task_resistance, cross-polytope (cone=8, 12 LPs, default: daqp)":
+             f"max rel Δ per vertex vs clarabel {gap:.1e}"}
     for name, fn in lp_rows:
-        rows.append([name, ms(per_grasp(fn, grasps, args.repeat)), "—", ""])
+        rows.append([name, ms(per_grasp(fn, grasps, args.repeat)), "—", notes.get(name, "")])
     # where min_force_for spends its time: the program builder of closure.equilibrium
     def build(g):
         basis = cone_basis(g, 8)
