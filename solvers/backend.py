@@ -90,6 +90,30 @@ class PreparedSolver:
         return f"<prepared {self.program!r} on {self.backend.name} (reuses={self.reuses})>"
 
 
+class PendingPreparedSolver(PreparedSolver):
+    """A prepared solver that takes new vectors without rebuilding its program at once.
+
+    New data go to the solver directly and wait in ``_pending``; `program`
+    applies them (`ConicProgram.with_data`) when it is read. Setting
+    `program` drops what is pending and calls `_program_set`.
+    """
+
+    @property
+    def program(self):
+        if self._pending:
+            self._program = self._program.with_data(**self._pending)
+            self._pending = {}
+        return self._program
+
+    @program.setter
+    def program(self, value):
+        self._program, self._pending = value, {}
+        self._program_set(value)
+
+    def _program_set(self, program):
+        """Hook: a new program was set."""
+
+
 def _stack(q, b, program):
     """The rows given to `PreparedSolver.solve_many`, as a checked (k, size) float array."""
     if (q is None) == (b is None):
@@ -246,6 +270,6 @@ def finite_or_none(v, size):
     return arr
 
 
-__all__ = ["Backend", "PreparedSolver", "PreparedPool", "objective_of", "recession_program",
+__all__ = ["Backend", "PreparedSolver", "PendingPreparedSolver", "PreparedPool", "objective_of", "recession_program",
            "empty_program_answer", "farkas_certificate", "unbounded_ray", "finite_or_none",
            "Solution", "Status", "SolverError", "ProgramClass", "perf_counter"]

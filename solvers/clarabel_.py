@@ -13,7 +13,7 @@ import clarabel
 import numpy as np
 import scipy.sparse as sp
 
-from .backend import Backend, PreparedSolver, finite_or_none, perf_counter
+from .backend import Backend, PendingPreparedSolver, finite_or_none, perf_counter
 from .errors import SolverError
 from .options import native_options
 from .program import SOC, NonNeg, ProgramClass, Zero, _dense_vector
@@ -115,7 +115,7 @@ def _with_build(sol, build_time):
     return sol
 
 
-class ClarabelPrepared(PreparedSolver):
+class ClarabelPrepared(PendingPreparedSolver):
     """Keeps one Clarabel solver and updates its data in place (Clarabel's `update`).
 
     Falls back to a new solver when Clarabel refuses updates (after presolve
@@ -131,17 +131,8 @@ class ClarabelPrepared(PreparedSolver):
         self._settings = _settings(options)
         self._solver = self._new_solver()
 
-    @property
-    def program(self):
-        if self._pending:
-            self._program = self._program.with_data(**self._pending)
-            self._pending = {}
-        return self._program
-
-    @program.setter
-    def program(self, value):
-        self._program, self._pending = value, {}
-        self._sizes = {"q": value.n, "b": value.m, "A": value.A.nnz}
+    def _program_set(self, program):
+        self._sizes = {"q": program.n, "b": program.m, "A": program.A.nnz}
 
     def _new_solver(self):
         P, cones = _inputs(self.program)

@@ -32,7 +32,7 @@ from functools import lru_cache
 import daqp
 import numpy as np
 
-from .backend import Backend, PreparedSolver, _stack, perf_counter, unbounded_ray
+from .backend import Backend, PendingPreparedSolver, _stack, perf_counter, unbounded_ray
 from .errors import SolverError
 from .options import native_options
 from .program import ProgramClass, _dense_vector
@@ -203,7 +203,7 @@ class DaqpBackend(Backend):
         return DaqpPrepared(self, program, options)
 
 
-class DaqpPrepared(PreparedSolver):
+class DaqpPrepared(PendingPreparedSolver):
     """Keeps one DAQP workspace (`daqp.Model`) and swaps in new q and b.
 
     New q and b are passed with `daqp.Model.update`, and the solve starts
@@ -221,17 +221,6 @@ class DaqpPrepared(PreparedSolver):
         self._dense = _Dense(program)
         self._workspace = _Workspace(self._settings)
         self._scatter = None
-
-    @property
-    def program(self):
-        if self._pending:
-            self._program = self._program.with_data(**self._pending)
-            self._pending = {}
-        return self._program
-
-    @program.setter
-    def program(self, value):
-        self._program, self._pending = value, {}
 
     def solve(self, q=None, A=None, b=None, P=None):
         t0 = perf_counter()

@@ -191,15 +191,19 @@ def _fresh(name, program):
     return solvers.solve(program, name)
 
 
-@pytest.mark.parametrize("name,kind", capable(CONTINUOUS))
-def test_prepare_resolves_like_fresh(name, kind):
-    c0 = pb.random_case(kind.value, 0)
+def _prepared_or_skip(name, program):
     try:
-        prep = solvers.prepare(c0.program, name)
+        return solvers.prepare(program, name)
     except SolverError as exc:
         if _declared(name, exc):
             pytest.skip(f"{name}: {exc}")
         raise
+
+
+@pytest.mark.parametrize("name,kind", capable(CONTINUOUS))
+def test_prepare_resolves_like_fresh(name, kind):
+    c0 = pb.random_case(kind.value, 0)
+    prep = _prepared_or_skip(name, c0.program)
     assert isinstance(prep, solvers.PreparedSolver)
     check_optimum(name, c0, prep.solve())
     check_optimum(name, c0, prep.solve())  # a second solve without new data
@@ -245,12 +249,7 @@ def test_prepared_solve_many_is_one_solve_per_row(name, kind):
     # given as CSC nonzeros, row by row like solve(q=..., A=...) then solve(q=...)
     c0 = pb.random_case(kind.value, 0)
     cases = [c0, pb.refresh(c0, 1, "q"), pb.refresh(c0, 2, "q")]
-    try:
-        prep = solvers.prepare(c0.program, name)
-    except SolverError as exc:
-        if _declared(name, exc):
-            pytest.skip(f"{name}: {exc}")
-        raise
+    prep = _prepared_or_skip(name, c0.program)
     sols = prep.solve_many(q=np.array([c.program.q for c in cases]))
     assert len(sols) == 3
     for c, s in zip(cases, sols):
