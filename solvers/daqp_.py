@@ -8,9 +8,11 @@ Clarabel): its answers are vertices of the active set, not interior-point
 approximations. Not a default for any program class: it has no Farkas
 certificates, and dense data do not scale. Translation: a Zero row becomes
 ``b ≤ a·x ≤ b`` (DAQP's equality sense 5), a NonNeg row ``a·x ≤ b``; P goes
-in dense. LPs (P = 0) go through DAQP's proximal-point iterations, whose
-dual drift this module turns off by default (``eta_prox=1e-12``, as
-qpsolvers does; the user's value wins).
+in dense (programs beyond `MAX_DENSE_ENTRIES` are refused). A one-shot LP
+passes no H; the prepared workspace (`daqp.Model`) needs one and gets
+zeros, which DAQP solves by proximal-point iterations, whose dual drift
+(~1e-6) this module turns off by default (``eta_prox=1e-12``, as qpsolvers
+does; the user's value wins).
 
 Conventions of this backend:
 
@@ -70,13 +72,23 @@ def _settings(options):
     return settings
 
 
+#: most entries of the dense A (and P) this backend builds: 32 MB of float64
+MAX_DENSE_ENTRIES = 4_000_000
+
+
 class _Dense:
-    """The program in DAQP's form: H, f, A, upper and lower bounds, senses."""
+    """The program in DAQP's form: H (None for an LP), f, A, bounds and senses."""
 
     def __init__(self, program):
-        n = program.n
+        n, m = program.n, program.m
+        entries = m * n + (n * n if program.P is not None else 0)
+        if entries > MAX_DENSE_ENTRIES:
+            raise SolverError(f"DAQP works on dense data: this program ({m} rows, {n} columns) "
+                              f"needs {entries} entries, more than MAX_DENSE_ENTRIES = "
+                              f"{MAX_DENSE_ENTRIES}; use a sparse backend (clarabel, highs)",
+                              "daqp")
         self.lp = program.P is None
-        self.H = np.zeros((n, n)) if self.lp else program.P.toarray()
+        self.H = None if self.lp else program.P.toarray()
         self.A = program.A.toarray()
         zero = program.row_kind == 0
         self.sense = np.where(zero, _EQUALITY, 0).astype(np.int32)
@@ -127,7 +139,9 @@ class _Workspace:
     def __call__(self, dense, settings):
         try:
             if dense is not self.dense or dense.A is not self.A:
-                flag, _ = self.model.setup(dense.H, dense.f, dense.A, dense.upper, dense.lower,
+                n = dense.f.shape[0]
+                H = np.zeros((n, n)) if dense.H is None else dense.H  # the Model needs one
+                flag, _ = self.model.setup(H, dense.f, dense.A, dense.upper, dense.lower,
                                            dense.sense)
                 if flag < 0:
                     return None, int(flag), {"setup_time": 0.0, "solve_time": 0.0,
@@ -156,7 +170,7 @@ def _ray(program, dense, settings):
         senses.append(np.full(n, _EQUALITY, dtype=np.int32))
     A = np.vstack(rows)
     recession = _Dense.__new__(_Dense)
-    recession.H, recession.f, recession.A = np.zeros((n, n)), dense.f, A
+    recession.H, recession.f, recession.A = None, dense.f, A
     recession.sense = np.concatenate([np.zeros(n, dtype=np.int32)] + senses)
     # the first n bounds are DAQP's simple bounds |d_j| ≤ 1, then the rows with right side 0
     zero_rows = np.concatenate([dense.zero] + ([np.ones(n, bool)] if program.P is not None else []))

@@ -17,13 +17,14 @@ pytest.importorskip("daqp")
 
 
 def test_lp_duals_exact_with_the_default_proximal_setting():
-    # DAQP solves LPs by proximal-point iterations; with its own default eta_prox the
-    # duals drift ~1e-6 from the vertex solution, with the backend's 1e-12 they are the
-    # planted multipliers (a random LP with a unique optimum) to rounding
+    # a random LP with a unique optimum: the one-shot solve passes no H (DAQP's LP mode),
+    # the prepared workspace a zero H, which DAQP treats by proximal-point iterations; with
+    # DAQP's own eta_prox their duals drift ~1e-6 from the vertex solution, with the
+    # backend's 1e-12 both are the planted multipliers to rounding
     c = pb.random_case("LP", 0)
-    sol = solvers.solve(c.program, "daqp")
-    assert np.allclose(sol.y, c.y, atol=1e-10)
-    drift = solvers.solve(c.program, "daqp", eta_prox=-1.0)  # DAQP's own default
+    assert np.allclose(solvers.solve(c.program, "daqp").y, c.y, atol=1e-10)
+    assert np.allclose(solvers.prepare(c.program, "daqp").solve().y, c.y, atol=1e-10)
+    drift = solvers.prepare(c.program, "daqp", eta_prox=-1.0).solve()  # DAQP's own default
     assert 1e-8 < np.abs(drift.y - c.y).max() < 1e-4
 
 
@@ -79,3 +80,16 @@ def test_infeasible_without_certificate_and_unbounded_with_a_checked_ray():
         unb = solvers.solve(case.program, "daqp")
         assert unb.status is Status.UNBOUNDED and unb.objective == -np.inf
         assert unb.x is not None and unbounded_ray(case.program, unb.x) is not None
+
+
+def test_programs_too_large_for_dense_data_are_refused(monkeypatch):
+    # the dense translation of an m × n LP has m·n entries of A: refused, by name, under a
+    # limit one below that, solved under the default one
+    from solvers import daqp_
+
+    c = pb.random_case("LP", 0)
+    monkeypatch.setattr(daqp_, "MAX_DENSE_ENTRIES", c.program.m * c.program.n - 1)
+    with pytest.raises(SolverError, match="dense data.*MAX_DENSE_ENTRIES"):
+        solvers.solve(c.program, "daqp")
+    monkeypatch.undo()
+    assert solvers.solve(c.program, "daqp").status is Status.OPTIMAL

@@ -24,6 +24,7 @@ existence_spatial           LP         fingers everywhere on a box, μ = 0.3, m 
 synthesis_milp              MILP       fewest frictionless fingers on a 12-gon
 chain_closure               LP         force closure of n rectangles in a chain
 metric_task_gauge           LP         task resistance gauge: min Σ normal, W x = v
+metric_task_polar           LP         its dual, as task_resistance poses it: max v·u, Wᵀu ≤ 1
 ==========================  =========  =============================================
 """
 
@@ -216,6 +217,28 @@ def _task_gauge(size, seed, family):
     return program.with_data(b=b), None
 
 
+def _task_polar(size, seed, family):
+    """max v·u s.t. Wᵀu ≤ 1 (8 edges): γ(v), the program `task_resistance` solves per vertex.
+
+    The grasp is redrawn until it is closed: otherwise the program may be
+    unbounded, which the validation has no certificate check for (rays).
+    """
+    from closure import force_closure
+    from closure.metrics.task import _polar_program
+    from closure.cones import cone_basis
+    from closure.wrenches import basis_wrenches, reference as torque_reference
+
+    rng = _rng(family, size, seed)
+    contacts = _sphere_grasp(rng, size, 0.5)
+    while not force_closure(contacts, 8).closed:
+        contacts = _sphere_grasp(rng, size, 0.5)
+    basis = cone_basis(contacts, 8)
+    c, rho = torque_reference(contacts)
+    v = rng.normal(size=6)
+    program = _polar_program(basis_wrenches(contacts, basis, c, rho), basis)
+    return program.with_data(q=-v / np.linalg.norm(v)), None
+
+
 def _family(name, kind, question, sizes, quick_sizes, seeds, build):
     return Family(name, kind, question, tuple(sizes), tuple(quick_sizes), seeds,
                   lambda size, seed: build(size, seed, name))
@@ -251,4 +274,5 @@ FAMILIES = {f.name: f for f in [
     _family("synthesis_milp", "MILP", "milp", [25, 50, 100, 200], [25], 2, _synthesis_milp),
     _family("chain_closure", "LP", "closure", [2, 3, 4, 6, 8, 10], [2, 4], 3, _chain_closure),
     _family("metric_task_gauge", "LP", "value", [4, 16, 64, 256], [4, 64], 3, _task_gauge),
+    _family("metric_task_polar", "LP", "value", [4, 16, 64, 256], [4, 64], 3, _task_polar),
 ]}
