@@ -24,6 +24,8 @@ Conventions of this backend:
   ‖d‖∞ ≤ 1, P d = 0) finds one that `unbounded_ray` accepts, else ``x`` is None.
 - ``solve_time`` is DAQP's own setup and solve time (``info``), the wall time
   of the call minus that being ``build_time`` with the dense translation.
+- Redundant Zero rows (linearly dependent equalities) end in DAQP's exit
+  flag −6 (initial working set overdetermined): NUMERICAL_ERROR.
 """
 
 from __future__ import annotations
@@ -257,13 +259,12 @@ class DaqpPrepared(PendingPreparedSolver):
                 and value.dtype == np.float64 and math.isfinite(value @ value))
 
     def _set(self, **new):
+        """Check every new vector first, then apply them all (none when one is bad)."""
+        checked = {key: (value if self._is_values(value, key)
+                         else _dense_vector(value, key, self._sizes(key))).copy()
+                   for key, value in new.items() if value is not None}
         dense = self._dense
-        for key, value in new.items():
-            if value is None:
-                continue
-            if not self._is_values(value, key):
-                value = _dense_vector(value, key, self._sizes(key))
-            value = value.copy()
+        for key, value in checked.items():
             self._pending[key] = value
             if key == "q":
                 dense.f = value

@@ -93,3 +93,14 @@ def test_programs_too_large_for_dense_data_are_refused(monkeypatch):
         solvers.solve(c.program, "daqp")
     monkeypatch.undo()
     assert solvers.solve(c.program, "daqp").status is Status.OPTIMAL
+
+
+def test_a_refused_update_changes_nothing():
+    # a call whose b has the wrong length raises before any of its data (the good q
+    # included) reaches the workspace: the next solve is the original program's
+    c = pb.random_case("LP", 0)
+    prep = solvers.prepare(c.program, "daqp")
+    with pytest.raises(ValueError, match="b"):
+        prep.solve(q=c.program.q + 1.0, b=np.ones(c.program.m + 1))
+    assert np.array_equal(prep.program.q, c.program.q)
+    assert prep.solve().objective == pytest.approx(c.objective, abs=1e-6)

@@ -259,12 +259,16 @@ def test_task_resistance_on_shared_solvers_and_of_open_grasps():
 
     a, b = closed_sphere_grasps(2)
     T = cross_polytope(6, 3, 1.0)
+    fresh = []
+    for g in (a, b):  # each on a solver of its own
+        task._POLAR_POOL.clear()
+        fresh.append(M.task_resistance(g, T, cone=8).details["per_vertex"])
     task._POLAR_POOL.clear()
-    fresh = [M.task_resistance(g, T, cone=8).details["per_vertex"] for g in (a, b)]
-    again = [M.task_resistance(g, T, cone=8).details["per_vertex"] for g in (a, b, a)]
-    assert np.allclose(again[0], fresh[0], rtol=1e-9) and np.allclose(again[2], fresh[0],
-                                                                        rtol=1e-9)
-    assert np.allclose(again[1], fresh[1], rtol=1e-9)
+    again = [M.task_resistance(g, T, cone=8) for g in (a, b, a)]
+    for got, ref in zip(again, [fresh[0], fresh[1], fresh[0]]):
+        assert np.allclose(got.details["per_vertex"], ref, rtol=1e-9)
+        # answered by the shared polar solver itself (a fallback would carry no bound)
+        assert np.isfinite(got.details["bounds"][1])
     # two antipodal hard fingers on a sphere: no torque about their axis, never closed
     p = np.array([[1.0, 0, 0], [-1.0, 0, 0]])
     open_grasp = ContactSet(p, -p, friction=0.5)
@@ -281,6 +285,34 @@ def test_task_resistance_on_shared_solvers_and_of_open_grasps():
     sols = [solvers.solve(polar.with_data(q=-v), "daqp") for v in V]
     t, _ = task._polar_answers(W, basis, V, sols)
     assert np.array_equal(t[zero], np.zeros(zero.sum()))  # settled by the rays alone
+
+
+@pytest.mark.parametrize("cone,solver", [(8, None), (8, "clarabel"), ("exact", None)])
+def test_task_resistance_scales_inversely_with_the_task(cone, solver):
+    # t* = max {t : t·T ⊂ GWS}, so t*(αT) = t*(T)/α for α > 0 (the definition), however
+    # small or large the task wrenches; the dual bounds scale alike and stay ordered
+    cs = closed_sphere_grasps(2)[1]
+    T = cross_polytope(6, 3, 1.0)
+    ref = M.task_resistance(cs, T, cone=cone, solver=solver)
+    for alpha in (1e-8, 1e-3, 1e4, 1e8):
+        got = M.task_resistance(cs, alpha * T, cone=cone, solver=solver)
+        assert got.value * alpha == pytest.approx(ref.value, rel=1e-7)
+        lo, hi = got.details["bounds"]
+        assert lo <= hi * (1 + 1e-6)
+
+
+def test_task_resistance_leaves_programs_too_large_for_daqp_to_the_default(monkeypatch):
+    # DAQP takes its programs dense; a polar program beyond its limit goes to the default
+    # backend instead of failing, with the same value
+    from solvers import daqp_
+
+    cs = closed_sphere_grasps(1)[0]
+    T = cross_polytope(6, 3, 1.0)
+    ref = M.task_resistance(cs, T, cone=8)
+    monkeypatch.setattr(daqp_, "MAX_DENSE_ENTRIES", 100)  # A of the polar LP: 32 × 6 = 192
+    got = M.task_resistance(cs, T, cone=8)
+    assert ref.details["backend"] == "daqp" and got.details["backend"] != "daqp"
+    assert got.value == pytest.approx(ref.value, rel=1e-7)
 
 
 def test_symmetric_task_sets():

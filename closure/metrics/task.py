@@ -110,7 +110,7 @@ def _gauge_answer(W, basis, v, sol):
     if sol.status.is_infeasible and sol.y is not None:
         # Farkas: Aᵀy = 0, bᵀy < 0, y ∈ K* ⇒ u = y[:d_w] has Wᵀu ∈ K*, u·v < 0
         cert, _ = check_unresisted(W, basis, sol.y[: W.shape[0]], 0.0, CERT_TOL)
-        if cert is not None and float(cert.wrench @ v) < 0:
+        if cert is not None and float(cert.wrench @ v) < -CERT_TOL:
             return 0.0
     return None
 
@@ -334,8 +334,10 @@ def _polar_answers(W, basis, V, sols):
     """(t, t_upper) of the polar programs' answers for the rows of V; nan where one fails.
 
     Optimal answers are checked together (`_check_gauges`, the weights from
-    the duals, the upper bound from u); an unbounded one gives t_j = 0 when
-    its ray d makes u = −d an unresisted wrench with u·v_j < 0.
+    the duals, the upper bound from u), and fail when the weights' t_j
+    exceeds the dual bound t_j⁺ by more than 1e-6 relative (they cannot be
+    both right); an unbounded one gives t_j = 0 when its ray d makes u = −d
+    a unit unresisted wrench with u·v_j < −CERT_TOL.
     """
     k = V.shape[0]
     out = np.full(k, np.nan)
@@ -352,22 +354,29 @@ def _polar_answers(W, basis, V, sols):
     for j, sol in enumerate(sols):
         if sol.status.is_unbounded and sol.x is not None:
             cert, _ = check_unresisted(W, basis, -sol.x, 0.0, CERT_TOL)
-            if cert is not None and float(cert.wrench @ V[j]) < 0:
+            if cert is not None and float(cert.wrench @ V[j]) < -CERT_TOL:
                 out[j] = upper[j] = 0.0
+    crossed = out > upper * (1.0 + 1e-6)  # weights better than the dual allows: a wrong answer
+    out[crossed] = np.nan
+    upper[crossed] = np.inf
     return out, upper
 
 
-def _polar_backend(kind, solver):
+def _polar_backend(kind, solver, entries):
     """The backend of the polar programs: the user's, else DAQP for LPs when installed.
 
     DAQP (an active-set method on dense data) solves these d_w-variable LPs
-    exactly in ~15 µs where an interior-point solver needs ~55 µs
-    (benchmarks/metrics_speed.py); SOCPs go to the default backend.
+    exactly in ~7 µs where an interior-point solver needs ~55 µs
+    (benchmarks/metrics_speed.py); SOCPs, and LPs whose A (`entries`
+    numbers) is beyond what DAQP takes dense, go to the default backend.
     """
     if solver is not None:
         return solver
     if kind is solvers.ProgramClass.LP and _has_daqp():
-        return "daqp"
+        from solvers.daqp_ import MAX_DENSE_ENTRIES
+
+        if entries <= MAX_DENSE_ENTRIES:
+            return "daqp"
     return solvers.default_backend(kind)
 
 
@@ -394,12 +403,24 @@ def _gauge_values(g, V):
     A vertex whose answer fails is re-solved with the first backend's
     default settings, then on the gauge program itself by the backends of
     `_backend_order`, the infeasible case settled by its Farkas certificate
-    (`_gauge_answer`).
+    (`_gauge_answer`). The rows are scaled to ‖v‖∞ = 1 for the solves.
+    """
+    size = np.abs(V).max(axis=1)
+    t, first, upper = _unit_gauge_values(g, V / size[:, None])
+    return t / size, first, upper / size
+
+
+def _unit_gauge_values(g, V):
+    """`_gauge_values` for rows of V with ‖v‖∞ = 1 (t(αv) = t(v)/α scales the rest).
+
+    Unit rows keep the checks' tolerances, 1e-6·(1 + ‖v‖∞), relative to the
+    wrench, which a solver's absolute stopping rules would not meet on tiny
+    task wrenches.
     """
     basis, W = g.basis(g.cone)
     d_w = W.shape[0]
     kind = solvers.ProgramClass.LP if basis.is_polyhedral else solvers.ProgramClass.SOCP
-    first = _polar_backend(kind, g.solver)
+    first = _polar_backend(kind, g.solver, W.size)
     key = (first, d_w, basis.normal.tobytes(), basis.n_nonneg, basis.soc_sizes)
     prepared = _POLAR_POOL.take(key)
     if prepared is None:
