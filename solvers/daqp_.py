@@ -243,11 +243,15 @@ class DaqpPrepared(PendingPreparedSolver):
         dense = self._dense
         if P is not None or not (A is None or self._is_values(A, "A")):
             self.program = self.program.with_data(q=q, A=A, b=b, P=P)
-            dense = self._dense = _Dense(self._program)
-            self._scatter = None
+            dense = self._dense
         else:
             self._set(q=q, b=b, A=A)
         return _solution(lambda: self.program, dense, self._settings, t0, self._workspace)
+
+    def _program_set(self, program):
+        if hasattr(self, "_workspace"):  # not while PreparedSolver.__init__ sets the first
+            self._dense = _Dense(program)
+            self._scatter = None
 
     def _sizes(self, key):
         p = self._program

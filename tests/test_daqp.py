@@ -104,3 +104,11 @@ def test_a_refused_update_changes_nothing():
         prep.solve(q=c.program.q + 1.0, b=np.ones(c.program.m + 1))
     assert np.array_equal(prep.program.q, c.program.q)
     assert prep.solve().objective == pytest.approx(c.objective, abs=1e-6)
+
+
+def test_a_program_set_directly_is_the_one_solved():
+    c0, c1 = pb.random_case("LP", 0), pb.random_case("LP", 3)
+    prep = solvers.prepare(c0.program, "daqp")
+    prep.solve()
+    prep.program = c1.program
+    assert prep.solve().objective == pytest.approx(c1.objective, abs=1e-6)
