@@ -325,7 +325,10 @@ def _task_resistance(g, task_vertices, method="lp"):
 #: backend settings for the per-vertex solves, tried first (the answers are
 #: re-checked in numpy, and re-solved with the backend's defaults when they fail):
 #: Clarabel's iterative refinement costs ~40% of these tiny solves and changes
-#: their values by ~1e-11 (measured in benchmarks/metrics_speed.py)
+#: their values by ~1e-11 (measured in benchmarks/metrics_speed.py); presolve
+#: must be off for the pooled solver to take new A's by `update`, and
+#: equilibration is off as for force_closure's pooled solvers (the columns are
+#: already normalised: unit normal components, torques over ρ)
 _FAST_OPTIONS = {"clarabel": {"iterative_refinement_enable": False, "equilibrate_enable": False,
                               "presolve_enable": False}}
 
