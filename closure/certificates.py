@@ -60,7 +60,7 @@ class Certificate:
 
 
 def cone_slacks(values, basis: ConeBasis):
-    """Per cone: value itself for generators, v₀ − ‖v₁:‖ for each SOC block (1-D values)."""
+    """Per cone of a 1-D vector: the value for generators, v₀ − ‖v₁:‖ for each SOC block."""
     n0 = basis.n_nonneg
     if not basis.soc_sizes:
         return values[:n0]

@@ -56,6 +56,8 @@ class PreparedSolver:
     (A and P as matrices of the same pattern, or as the vector of their CSC
     nonzeros). This generic version re-solves from scratch; backends that can
     update their solver in place subclass it, and say so in `reuses`.
+    ``program`` is the program as last given, to be read: new numbers go
+    through `solve` (or `solve_many`), which keeps the solver in step.
     """
 
     reuses = False
@@ -270,6 +272,6 @@ def finite_or_none(v, size):
     return arr
 
 
-__all__ = ["Backend", "PreparedSolver", "PendingPreparedSolver", "PreparedPool", "objective_of", "recession_program",
-           "empty_program_answer", "farkas_certificate", "unbounded_ray", "finite_or_none",
-           "Solution", "Status", "SolverError", "ProgramClass", "perf_counter"]
+__all__ = ["Backend", "PreparedSolver", "PendingPreparedSolver", "PreparedPool", "objective_of",
+           "recession_program", "empty_program_answer", "farkas_certificate", "unbounded_ray",
+           "finite_or_none", "Solution", "Status", "SolverError", "ProgramClass", "perf_counter"]

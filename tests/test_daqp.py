@@ -59,16 +59,18 @@ def test_warm_resolves_match_fresh_solves():
 
 
 def test_solve_many_after_a_new_matrix():
-    # solve_many(q=rows, A=values): one workspace set up on the new A, then warm re-solves
+    # solve_many(q=rows, A=values): one workspace set up on the new A, then warm re-solves;
+    # both rows are planted cases (refresh "q" keeps A and b), so their optima are known
     c0 = pb.random_case("LP", 2)
     ca = pb.refresh(c0, 3, "all")
-    rows = np.array([ca.program.q, pb.refresh(ca, 6, "q").program.q])
+    cases = [ca, pb.refresh(ca, 6, "q")]
     prep = solvers.prepare(c0.program, "daqp")
     prep.solve(b=ca.program.b)
-    got = prep.solve_many(q=rows, A=ca.program.A.data.copy())
-    for row, sol in zip(rows, got):
-        fresh = solvers.solve(ca.program.with_data(q=row), "daqp")
-        assert sol.objective == pytest.approx(fresh.objective, abs=1e-9)
+    got = prep.solve_many(q=np.array([c.program.q for c in cases]), A=ca.program.A.data.copy())
+    for c, sol in zip(cases, got):
+        assert sol.status is Status.OPTIMAL
+        assert sol.objective == pytest.approx(c.objective, abs=1e-6)
+        assert np.allclose(sol.x, c.x, atol=1e-5)
 
 
 def test_infeasible_without_certificate_and_unbounded_with_a_checked_ray():
