@@ -22,7 +22,8 @@ from scipy.linalg.lapack import dsyev as _syev
 import solvers
 
 from .certificates import Certificate, check_internal_force, check_unresisted, cone_slacks
-from .cones import cone_basis, check_cone
+from . import kernels
+from .cones import check_cone, cone_basis, hard_basis_of
 from .contacts import ContactSet
 from .programs import (equilibrium_program, margin_program, margin_structure, margin_values,
                        separating_program)
@@ -44,13 +45,32 @@ class CertificateError(RuntimeError):
 
 
 def _setup(contacts, cone, center, scale):
+    """(cone, basis, W, c, ρ) of a grasp."""
+    return _setup_with_values(contacts, cone, center, scale)[:5]
+
+
+def _setup_with_values(contacts, cone, center, scale):
+    """`_setup`, then (margin nonzeros, λ_min, λ_max of W Wᵀ) or None.
+
+    All-hard spatial grasps go through the compiled `kernels.hard_grasp`,
+    which gives the last three as well; every other grasp through numpy.
+    """
     if not isinstance(contacts, ContactSet):
         raise ValueError(f"contacts must be a ContactSet, got {type(contacts).__name__}")
     cone = check_cone(cone)
+    if contacts.all_hard and kernels.enabled():
+        given = (None, None)
+        if (center is not None or scale is not None or contacts.center is not None
+                or contacts.scale is not None):
+            given = reference(contacts, center, scale)
+        c, rho, columns, W, values, low, high = kernels.hard_grasp(
+            contacts.points, contacts.normals, contacts.friction, 0 if cone == "exact" else cone,
+            *given)
+        return cone, hard_basis_of(columns, len(contacts), cone), W, c, rho, (values, low, high)
     c, rho = reference(contacts, center, scale)
     basis = cone_basis(contacts, cone)
     W = basis_wrenches(contacts, basis, c, rho)
-    return cone, basis, W, c, rho
+    return cone, basis, W, c, rho, None
 
 
 def _check_tol(tol):
@@ -99,15 +119,23 @@ def _rank(W):
     d_w, N = W.shape
     if N >= d_w:
         lam, _, info = _syev(W @ W.T, compute_v=0)
-        if info == 0 and lam[0] > GRAM_SCREEN * lam[-1] > 0:
-            top = math.sqrt(lam[-1])
-            return d_w, math.sqrt(lam[0]), RANK_TOL * max(1.0, top)
+        if info == 0:
+            screened = _gram_rank(lam[0], lam[-1], d_w)
+            if screened is not None:
+                return screened
     sigma = _singular_values(W) if N else np.zeros(0)
     if sigma.size < d_w:
         sigma = np.concatenate([sigma, np.zeros(d_w - sigma.size)])
     top = sigma[0] if sigma.size else 0.0
     rank = int((sigma > RANK_TOL * max(1.0, top)).sum())
     return rank, float(sigma[d_w - 1]), RANK_TOL * max(1.0, top)
+
+
+def _gram_rank(low, high, d_w):
+    """`_rank` from the extreme eigenvalues of W Wᵀ when they decide it, else None."""
+    if low > GRAM_SCREEN * high > 0:
+        return d_w, math.sqrt(low), RANK_TOL * max(1.0, math.sqrt(high))
+    return None
 
 
 @lru_cache(maxsize=256)
@@ -162,19 +190,26 @@ def force_closure(contacts, cone="exact", solver=None, tol=1e-7, center=None, sc
     tol = _check_tol(tol)
     if solver is not None:
         solvers.get_backend(solver)
-    cone, basis, W, c, rho = _setup(contacts, cone, center, scale)
-    return closure_of_matrix(contacts, basis, W, c, rho, cone, solver, tol, options)
+    cone, basis, W, c, rho, known = _setup_with_values(contacts, cone, center, scale)
+    return closure_of_matrix(contacts, basis, W, c, rho, cone, solver, tol, options, known)
 
 
-def closure_of_matrix(contacts, basis, W, c, rho, cone, solver, tol, options):
+def closure_of_matrix(contacts, basis, W, c, rho, cone, solver, tol, options, known=None):
     """Force closure from a cone basis and its (d_w, N) matrix of (generalized) wrenches.
 
     The decision, program and certificates of `force_closure`, for any W
     whose columns are the basis's generators (a rigid body's wrenches, a
-    chain's generalized forces).
+    chain's generalized forces). `known`, when given, is (margin program
+    nonzeros, λ_min, λ_max of W Wᵀ) already computed for this W.
     """
     d_w, N = W.shape
-    rank, sigma_min, rank_tol = _rank(W)
+    values = None
+    ranked = None
+    if known is not None:
+        values, low, high = known
+        if N >= d_w:
+            ranked = _gram_rank(low, high, d_w)
+    rank, sigma_min, rank_tol = ranked or _rank(W)
     common = dict(rank=rank, wrench_dim=d_w, cone=cone, center=c, scale=rho, tol=tol)
     if rank < d_w:
         u = np.linalg.svd(W)[0][:, -1] if N else np.eye(d_w)[0]
@@ -190,7 +225,7 @@ def closure_of_matrix(contacts, basis, W, c, rho, cone, solver, tol, options):
     order = _backend_order(kind, solver)
     reasons = []
     try:
-        sol = _pooled_margin(W, basis, order[0], options)
+        sol = _pooled_margin(W, basis, order[0], options, values)
     except solvers.SolverError as exc:
         sol, reasons = None, [f"{order[0]} (reused solver): {exc}"]
     if sol is not None:
@@ -225,7 +260,7 @@ REUSE_MAX_COLUMNS = 1000
 _POOL = solvers.PreparedPool(size=16, per_key=2)
 
 
-def _pooled_margin(W, basis, name, options):
+def _pooled_margin(W, basis, name, options, values=None):
     """The margin program solved by a pooled solver of its structure, or None.
 
     Grasps with the same `margin_structure` (same dimension, cone models
@@ -251,7 +286,7 @@ def _pooled_margin(W, basis, name, options):
         prepared = solvers.prepare(margin_program(W, basis), name, **settings)
         sol = prepared.solve()
     else:
-        sol = prepared.solve(A=margin_values(W, basis))
+        sol = prepared.solve(A=margin_values(W, basis) if values is None else values)
     _POOL.give(key, prepared)
     return sol
 

@@ -65,6 +65,8 @@ def cone_slacks(values, basis: ConeBasis):
     if not basis.soc_sizes:
         return values[:n0]
     r = basis.block
+    if r == 3 and not n0:
+        return values[0::3] - np.hypot(values[1::3], values[2::3])
     if r and not n0:
         v = values.reshape(-1, r)
         t = v[:, 1:]
@@ -100,7 +102,7 @@ def check_internal_force(W, basis, weights, sigma_min, rank_tol):
     r = W @ x
     residual = math.sqrt(r @ r)
     slacks = cone_slacks(x, basis)
-    slack = float(slacks.min()) if slacks.size else math.inf
+    slack = float(np.minimum.reduce(slacks)) if slacks.size else math.inf
     if not slack > 2.0 * residual / sigma_min:
         return None, (f"internal force not strictly inside the cones after the residual is "
                       f"absorbed (slack={slack:.3g}, residual={residual:.3g})")

@@ -115,14 +115,23 @@ def _polyhedral_edges(normals, tangents, mu, m):
 def _hard_basis(n, mu, tangents, k, cone):
     """`cone_basis` of k ≥ 1 hard contacts with μ > 0 in space."""
     if cone == "exact":
-        owner, zeros, normal, _ = _layout(k, 3)
         cols = np.empty((k, 3, 3))
         cols[:, 0] = n
         cols[:, 1:] = mu[:, None, None] * tangents
-        return ConeBasis(cols.reshape(3 * k, 3), zeros, owner, normal, 0, (3,) * k, cone, 3)
+        return hard_basis_of(cols.reshape(3 * k, 3), k, cone)
+    return hard_basis_of(_polyhedral_edges(n, tangents, mu, cone).reshape(-1, 3), k, cone)
+
+
+def hard_basis_of(columns, k, cone):
+    """The `ConeBasis` of k hard spatial contacts from their (k·r, 3) cone columns.
+
+    r = 3 for exact cones (n, μu, μv: one SOC block each), else r = m edges.
+    """
+    if cone == "exact":
+        owner, zeros, normal, _ = _layout(k, 3)
+        return ConeBasis(columns, zeros, owner, normal, 0, (3,) * k, cone, 3)
     owner, zeros, _, all_normal = _layout(k, cone)
-    cols = _polyhedral_edges(n, tangents, mu, cone).reshape(-1, 3)
-    return ConeBasis(cols, zeros, owner, all_normal, k * cone, (), cone, cone)
+    return ConeBasis(columns, zeros, owner, all_normal, k * cone, (), cone, cone)
 
 
 def cone_basis(contacts: ContactSet, cone="exact") -> ConeBasis:
