@@ -158,14 +158,57 @@ def hard_grasp(points, normals, mu, m, center=None, scale=None):
     lam_min, lam_max : float
         Smallest and largest eigenvalue of W Wᵀ.
     """
+    kernel = _compiled or _compile()
+    center = _NO_CENTER if center is None else center
+    scale = 0.0 if scale is None else scale
+    k = np.shape(points)[0] if np.ndim(points) == 2 else -1
+    if k < 1 or np.shape(points) != (k, 3):
+        raise ValueError(f"points must be a (k, 3) array with k >= 1, got shape {np.shape(points)}")
+    if np.shape(normals) != (k, 3):
+        raise ValueError(f"normals must have shape ({k}, 3), got {np.shape(normals)}")
+    if np.shape(mu) != (k,):
+        raise ValueError(f"mu must have shape ({k},), got {np.shape(mu)}")
+    if not (m == 0 or m >= 3):
+        raise ValueError(f"m must be 0 (exact cones) or a number of edges >= 3, got {m!r}")
+    if np.shape(center) not in ((0,), (3,)):
+        raise ValueError(f"center must be a point of shape (3,), got {np.shape(center)}")
+    return _call(kernel, points, normals, mu, m, center, scale)
+
+
+def hard_grasp_of(contacts, m, center=None, scale=None):
+    """`hard_grasp` of a `ContactSet` with ``contacts.all_hard`` (its shapes need no check)."""
+    kernel = _compiled or _compile()
+    return _call(kernel, contacts.points, contacts.normals, contacts.friction, m,
+                 _NO_CENTER if center is None else center, 0.0 if scale is None else scale)
+
+
+def _call(kernel, points, normals, mu, m, center, scale):
+    try:
+        return kernel(points, normals, mu, m, center, scale)
+    except TypeError:  # not C-contiguous float64 arrays: convert, then the one signature fits
+        return kernel(*(np.ascontiguousarray(a, dtype=float) for a in (points, normals, mu)),
+                      int(m), np.ascontiguousarray(center, dtype=float), float(scale))
+
+
+def _compile():
+    """Compile `_hard_grasp` for one signature (C-contiguous float arrays, read-only or not).
+
+    One explicit signature means one compile whatever the arrays' flags;
+    numba's disk cache makes later processes load it instead. Where no
+    cache directory is writable, it is compiled without a cache.
+    """
     global _compiled
-    if _compiled is None:
-        import numba
+    import numba
+    from numba import types
 
-        _compiled = numba.njit(cache=True, nogil=True)(_hard_grasp)
-    return _compiled(points, normals, mu, int(m),
-                     _NO_CENTER if center is None else center,
-                     0.0 if scale is None else float(scale))
+    matrix = types.Array(types.float64, 2, "C", readonly=True)
+    vector = types.Array(types.float64, 1, "C", readonly=True)
+    signature = (matrix, matrix, vector, types.int64, vector, types.float64)
+    try:
+        _compiled = numba.njit(signature, cache=True, nogil=True)(_hard_grasp)
+    except RuntimeError:  # numba found no writable cache directory
+        _compiled = numba.njit(signature, cache=False, nogil=True)(_hard_grasp)
+    return _compiled
 
 
-__all__ = ["enabled", "set_enabled", "hard_grasp"]
+__all__ = ["enabled", "set_enabled", "hard_grasp", "hard_grasp_of"]

@@ -366,8 +366,8 @@ def _corrupting_pool(monkeypatch, bad):
     """Make the pooled (reused-solver) path of force_closure answer badly too."""
     real = analysis._pooled_margin
 
-    def fake(W, basis, name, options):
-        sol = real(W, basis, name, options)
+    def fake(W, basis, name, options, values=None):
+        sol = real(W, basis, name, options, values)
         return _bad_answer(W.shape[1] + 1, sol.backend) if sol and sol.backend in bad else sol
     monkeypatch.setattr(analysis, "_pooled_margin", fake)
 
@@ -396,7 +396,7 @@ def test_margin_above_what_its_forces_reach_is_retried(monkeypatch):
         x[-1] = 1.0
         return solvers.Solution(solvers.Status.OPTIMAL, x, None, -1.0, backend)
 
-    monkeypatch.setattr(analysis, "_pooled_margin", lambda W, basis, name, options: overclaim(
+    monkeypatch.setattr(analysis, "_pooled_margin", lambda W, basis, name, options, values=None: overclaim(
         W.shape[1] + 1, name))
     real_solve = solvers.solve
     monkeypatch.setattr(solvers, "solve", lambda p, backend=None, **o: (

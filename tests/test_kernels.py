@@ -1,0 +1,235 @@
+"""Tests of closure.kernels: the compiled arithmetic of all-hard spatial grasps.
+
+The kernel must give what the numpy functions give (`reference`,
+`cone_basis`, `basis_wrenches`, `margin_values`, the Gram eigenvalues), and
+what DESIGN.md defines, rebuilt here by hand (np.cross torques, the frame of
+Duff et al., inscribed edges); `force_closure` must answer the same with the
+compiled path on and off.
+"""
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from closure import ContactSet, equilibrium, force_closure, kernels
+from closure.cones import cone_basis
+from closure.programs import margin_values
+from closure.wrenches import basis_wrenches, reference
+
+from closure_checks import (assert_closed_certificate, assert_unresisted_certificate,
+                            make_grasp, random_grasp, wrench_of)
+
+pytestmark = pytest.mark.skipif(not kernels.enabled(), reason="numba not installed or CLOSURE_JIT=0")
+
+PROPS = settings(max_examples=40, deadline=None, derandomize=True,
+                 suppress_health_check=[HealthCheck.too_slow])
+
+
+def grasp(seed, k, mu=0.5, spread=0.8):
+    rng = np.random.default_rng(seed)
+    P, N = random_grasp(rng, 3, k, spread=spread)
+    mus = mu * rng.uniform(0.5, 1.5, size=k)
+    return ContactSet(P, N, friction=mus)
+
+
+def numpy_path(cs, cone, center=None, scale=None):
+    c, rho = reference(cs, center, scale)
+    basis = cone_basis(cs, cone)
+    W = basis_wrenches(cs, basis, c, rho)
+    lam = np.linalg.eigvalsh(W @ W.T)
+    return c, rho, basis.forces, W, margin_values(W, basis), lam[0], lam[-1]
+
+
+def assert_same(got, want, rtol=1e-12):
+    names = ("c", "rho", "forces", "W", "values", "lam_min", "lam_max")
+    for name, a, b in zip(names, got, want):
+        a, b = np.asarray(a), np.asarray(b)
+        assert a.shape == b.shape, name
+        scale = 1.0 + np.abs(b).max(initial=0.0)
+        assert np.abs(a - b).max(initial=0.0) <= rtol * scale, name
+
+
+# ------------------------------------------------------------ against the numpy path
+@PROPS
+@given(st.integers(0, 10**6), st.integers(1, 8), st.sampled_from(["exact", 3, 4, 8]),
+       st.booleans())
+def test_kernel_equals_numpy_path(seed, k, cone, given_reference):
+    cs = grasp(seed, k)
+    center = scale = None
+    if given_reference:
+        rng = np.random.default_rng(seed + 1)
+        center, scale = rng.normal(size=3), float(rng.uniform(0.1, 5.0))
+    m = 0 if cone == "exact" else cone
+    got = kernels.hard_grasp(cs.points, cs.normals, cs.friction, m, center, scale)
+    assert_same(got, numpy_path(cs, cone, center, scale))
+
+
+@pytest.mark.parametrize("normal", [
+    [0, 0, 1], [0, 0, -1], [1, 0, 0], [0, 1, 0], [0, 1, -0.0], [1, 1, -0.0],
+    [1e-9, 0, -1], [-1e-9, 1e-9, -1], [0.3, -0.4, -1e-14],
+])
+@pytest.mark.parametrize("cone", ["exact", 6])
+def test_frame_branches_equal_numpy(normal, cone):
+    # n_z = ±1, 0, −0.0 and near −1 exercise both signs s of the frame construction
+    P = np.array([[1.0, 0.0, 0.0], [0.0, 2.0, 0.0]])
+    N = np.array([normal, [0.0, -1.0, 0.2]], dtype=float)
+    cs = ContactSet(P, N, friction=0.7)
+    got = kernels.hard_grasp(cs.points, cs.normals, cs.friction, 0 if cone == "exact" else cone)
+    assert_same(got, numpy_path(cs, cone))
+
+
+# ------------------------------------------------------------ against DESIGN.md by hand
+def test_kernel_geometry_by_hand():
+    cs = grasp(7, 5)
+    k = len(cs)
+    c, rho, forces, W, values, low, high = kernels.hard_grasp(cs.points, cs.normals, cs.friction, 0)
+    # DESIGN.md: c = the mean of the points, ρ = the largest distance from it
+    assert np.allclose(c, cs.points.mean(axis=0), atol=1e-14)
+    assert np.isclose(rho, np.linalg.norm(cs.points - c, axis=1).max(), rtol=1e-14)
+    cols = forces.reshape(k, 3, 3)
+    for i in range(k):
+        n, mu = cs.normals[i], cs.friction[i]
+        u, v = cols[i, 1] / mu, cols[i, 2] / mu
+        # (u, v, n) right-handed orthonormal, the exact block's columns (n, μu, μv)
+        assert np.allclose(cols[i, 0], n, atol=1e-15)
+        assert np.allclose([u @ u, v @ v, u @ v, u @ n, v @ n], [1, 1, 0, 0, 0], atol=1e-14)
+        assert np.allclose(np.cross(u, v), n, atol=1e-14)
+        for j in range(3):
+            assert np.allclose(W[:, 3 * i + j], wrench_of(cs.points[i], cols[i, j], c, rho),
+                               atol=1e-14)
+    # margin program nonzeros per column: the 6 wrench entries, the normal flag, −1;
+    # then a 1 for every normal column (k of them)
+    per = values[:8 * 3 * k].reshape(3 * k, 8)
+    assert np.array_equal(per[:, :6], W.T)
+    assert np.array_equal(per[:, 6], np.tile([1.0, 0.0, 0.0], k))
+    assert np.array_equal(per[:, 7], -np.ones(3 * k))
+    assert np.array_equal(values[8 * 3 * k:], np.ones(k))
+    lam = np.linalg.eigvalsh(W @ W.T)
+    assert np.isclose(low, lam[0], atol=1e-12) and np.isclose(high, lam[-1], rtol=1e-12)
+
+
+def test_polyhedral_edges_by_hand():
+    # edge j of contact i: n + μ(cos θ_j u + sin θ_j v), θ_j = 2πj/m, normal part 1, tangent μ
+    cs = grasp(3, 3)
+    m = 5
+    _, _, forces, _, _, _, _ = kernels.hard_grasp(cs.points, cs.normals, cs.friction, m)
+    _, _, exact, _, _, _, _ = kernels.hard_grasp(cs.points, cs.normals, cs.friction, 0)
+    theta = 2 * np.pi * np.arange(m) / m
+    for i in range(3):
+        n, mu = cs.normals[i], cs.friction[i]
+        u, v = exact[3 * i + 1] / mu, exact[3 * i + 2] / mu
+        want = n + mu * (np.cos(theta)[:, None] * u + np.sin(theta)[:, None] * v)
+        assert np.allclose(forces[m * i:m * (i + 1)], want, atol=1e-14)
+        assert np.allclose(forces[m * i:m * (i + 1)] @ n, 1.0, atol=1e-14)
+
+
+# ------------------------------------------------------------ inputs
+def test_array_layouts_give_the_same_answer():
+    cs = grasp(11, 4)
+    want = kernels.hard_grasp(cs.points, cs.normals, cs.friction, 8)
+    writable = [np.array(a) for a in (cs.points, cs.normals, cs.friction)]
+    fortran = [np.asfortranarray(cs.points), np.asfortranarray(cs.normals), cs.friction]
+    strided = [np.repeat(cs.points, 2, axis=0)[::2], cs.normals, np.repeat(cs.friction, 2)[::2]]
+    for arrays in (writable, fortran, strided):
+        assert_same(kernels.hard_grasp(*arrays, 8), want, rtol=0.0)
+    # integer arrays are converted (the one compiled signature takes float64)
+    ints = ContactSet(np.array([[1, 0, 0], [-1, 0, 0]]), np.array([[-1, 0, 0], [1, 0, 0]]),
+                      friction=1.0)
+    got = kernels.hard_grasp(ints.points.astype(int), ints.normals.astype(int), [1, 1], 4)
+    assert_same(got, numpy_path(ints, 4))
+
+
+@pytest.mark.parametrize("args, name", [
+    ((np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0), 0), "points"),
+    ((np.zeros((2, 2)), np.zeros((2, 2)), np.ones(2), 0), "points"),
+    ((np.zeros((2, 3)), np.zeros((3, 3)), np.ones(2), 0), "normals"),
+    ((np.zeros((2, 3)), np.ones((2, 3)), np.ones(3), 0), "mu"),
+    ((np.zeros((2, 3)), np.ones((2, 3)), np.ones(2), 2), "m"),
+    ((np.zeros((2, 3)), np.ones((2, 3)), np.ones(2), 0, np.zeros(2)), "center"),
+])
+def test_bad_input_names_the_argument(args, name):
+    with pytest.raises(ValueError, match=name):
+        kernels.hard_grasp(*args)
+
+
+# ------------------------------------------------------------ the analyses, on and off
+def answers(cs, cone, **kw):
+    on = force_closure(cs, cone=cone, **kw)
+    previous = kernels.set_enabled(False)
+    try:
+        off = force_closure(cs, cone=cone, **kw)
+    finally:
+        kernels.set_enabled(previous)
+    return on, off
+
+
+@PROPS
+@given(st.integers(0, 10**6), st.integers(2, 6), st.sampled_from(["exact", 4, 8]),
+       st.floats(0.1, 1.0))
+def test_force_closure_same_with_and_without_kernel(seed, k, cone, mu):
+    cs = make_grasp(seed, 3, k, mu)
+    on, off = answers(cs, cone)
+    assert on.closed == off.closed
+    assert on.rank == off.rank and on.backend == off.backend
+    if np.isfinite(off.margin):
+        assert abs(on.margin - off.margin) <= 1e-7 * (1 + abs(off.margin))
+    assert np.allclose(on.center, off.center, atol=1e-14) and np.isclose(on.scale, off.scale)
+    if on.closed:
+        assert_closed_certificate(on, cs)
+    elif on.certificate.kind == "unresisted_wrench":
+        assert_unresisted_certificate(on, cs, cone)
+
+
+def test_given_center_and_scale_reach_the_kernel():
+    cs = grasp(5, 4)
+    on, off = answers(cs, "exact", center=[0.3, -0.2, 1.0], scale=2.5)
+    assert np.array_equal(on.center, [0.3, -0.2, 1.0]) and on.scale == 2.5
+    assert on.closed == off.closed and np.isclose(on.margin, off.margin, atol=1e-7)
+    hinted = ContactSet(cs.points, cs.normals, cs.friction, center=[1.0, 1.0, 1.0], scale=3.0)
+    on, off = answers(hinted, 8)
+    assert np.array_equal(on.center, [1.0, 1.0, 1.0]) and on.scale == 3.0
+    assert on.closed == off.closed and np.isclose(on.margin, off.margin, atol=1e-7)
+
+
+def test_bad_center_is_still_a_value_error():
+    cs = grasp(5, 4)
+    with pytest.raises(ValueError, match="center"):
+        force_closure(cs, center=[1.0, 2.0])
+    with pytest.raises(ValueError, match="scale"):
+        force_closure(cs, scale=-1.0)
+
+
+def test_equilibrium_same_with_and_without_kernel():
+    # four hard fingers on a sphere, μ = 0.5, holding the object against gravity (0, 0, −1)
+    cs = make_grasp(2, 3, 4, 0.5)
+    load = np.array([0.0, 0.0, -1.0, 0.0, 0.0, 0.0])
+    on = equilibrium(cs, load, objective="max_normal")
+    previous = kernels.set_enabled(False)
+    try:
+        off = equilibrium(cs, load, objective="max_normal")
+    finally:
+        kernels.set_enabled(previous)
+    assert on.feasible == off.feasible
+    if on.feasible:
+        assert np.isclose(on.max_normal, off.max_normal, rtol=1e-6)
+
+
+def test_set_enabled_returns_the_previous_state():
+    assert kernels.set_enabled(False) is True
+    try:
+        assert not kernels.enabled()
+    finally:
+        assert kernels.set_enabled(True) is False
+    assert kernels.enabled()
+
+
+def test_environment_switch_turns_the_kernel_off():
+    code = ("import closure.kernels as k, sys; import closure; "
+            "sys.exit(0 if not k.enabled() and 'numba' not in sys.modules else 1)")
+    env = dict(os.environ, CLOSURE_JIT="0")
+    assert subprocess.run([sys.executable, "-c", code], env=env).returncode == 0
