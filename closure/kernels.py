@@ -127,6 +127,7 @@ def _hard_grasp(points, normals, mu, m, center, scale):
 
 
 _NO_CENTER = np.zeros(0)
+_NO_CENTER.flags.writeable = False
 _compiled = None
 
 
