@@ -63,9 +63,10 @@ def _setup_with_values(contacts, cone, center, scale):
         if (center is not None or scale is not None or contacts.center is not None
                 or contacts.scale is not None):
             given = reference(contacts, center, scale)
-        c, rho, columns, W, values, low, high = kernels.hard_grasp_of(
-            contacts, 0 if cone == "exact" else cone, *given)
-        return cone, hard_basis_of(columns, len(contacts), cone), W, c, rho, (values, low, high)
+        out = kernels.hard_grasp_of(contacts, 0 if cone == "exact" else cone, *given)
+        if out is not None:
+            c, rho, columns, W, values, low, high = out
+            return cone, hard_basis_of(columns, len(contacts), cone), W, c, rho, (values, low, high)
     c, rho = reference(contacts, center, scale)
     basis = cone_basis(contacts, cone)
     W = basis_wrenches(contacts, basis, c, rho)

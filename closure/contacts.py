@@ -29,7 +29,7 @@ def cross3(a, b):
 
 def _float_array(value, name):
     try:
-        return np.array(value, dtype=float)
+        return np.array(value, dtype=float, order="C")
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a (k, 2) or (k, 3) array of numbers") from None
 

@@ -14,9 +14,11 @@ with numpy for a grasp whose contacts are all hard with μ > 0 in space:
   eigenvalues of W Wᵀ.
 
 The numpy functions stay the reference: tests compare the two on random
-grasps, and every answer built on these numbers still passes the numpy
-certificate check of `closure.certificates`. Without numba (or with the
-environment variable ``CLOSURE_JIT=0``) `enabled()` is False and the
+grasps and against DESIGN.md's formulas rebuilt by hand. (The numpy
+certificate check of `closure.certificates` runs on every answer, but on
+this W: it proves the answer for the W computed, so W itself is guarded by
+those tests.) Without numba, with a numba that fails to import, or with
+``CLOSURE_JIT`` set to 0 / false / no / off, `enabled()` is False and the
 analyses use the numpy path. Compiled code is cached on disk (numba's
 ``cache=True``), so only the first process on a machine pays the compile.
 """
@@ -26,12 +28,17 @@ from __future__ import annotations
 import importlib.util
 import math
 import os
+import threading
+import warnings
 
 import numpy as np
 
 #: numba is imported on the first compiled call, not with `closure`
 _HAVE_NUMBA = importlib.util.find_spec("numba") is not None
-_ENABLED = _HAVE_NUMBA and os.environ.get("CLOSURE_JIT", "1") != "0"
+#: values of CLOSURE_JIT that switch the compiled path off
+_OFF = ("0", "false", "no", "off")
+_ENABLED = _HAVE_NUMBA and os.environ.get("CLOSURE_JIT", "1").strip().lower() not in _OFF
+_LOCK = threading.Lock()
 
 
 def enabled():
@@ -40,7 +47,11 @@ def enabled():
 
 
 def set_enabled(flag):
-    """Switch the compiled path on or off (for comparisons); returns the previous state."""
+    """Switch the compiled path on or off in this process; returns the previous state.
+
+    Worker processes started afterwards (spawn, forkserver) read
+    ``CLOSURE_JIT`` instead.
+    """
     global _ENABLED
     previous = _ENABLED
     _ENABLED = bool(flag) and _HAVE_NUMBA
@@ -159,9 +170,6 @@ def hard_grasp(points, normals, mu, m, center=None, scale=None):
     lam_min, lam_max : float
         Smallest and largest eigenvalue of W Wᵀ.
     """
-    kernel = _compiled or _compile()
-    center = _NO_CENTER if center is None else center
-    scale = 0.0 if scale is None else scale
     k = np.shape(points)[0] if np.ndim(points) == 2 else -1
     if k < 1 or np.shape(points) != (k, 3):
         raise ValueError(f"points must be a (k, 3) array with k >= 1, got shape {np.shape(points)}")
@@ -169,26 +177,57 @@ def hard_grasp(points, normals, mu, m, center=None, scale=None):
         raise ValueError(f"normals must have shape ({k}, 3), got {np.shape(normals)}")
     if np.shape(mu) != (k,):
         raise ValueError(f"mu must have shape ({k},), got {np.shape(mu)}")
-    if not (m == 0 or m >= 3):
-        raise ValueError(f"m must be 0 (exact cones) or a number of edges >= 3, got {m!r}")
-    if np.shape(center) not in ((0,), (3,)):
-        raise ValueError(f"center must be a point of shape (3,), got {np.shape(center)}")
-    return _call(kernel, points, normals, mu, m, center, scale)
+    if (isinstance(m, (bool, np.bool_)) or not isinstance(m, (int, np.integer))
+            or not (m == 0 or m >= 3)):
+        raise ValueError(f"m must be 0 (exact cones) or an int number of edges >= 3, got {m!r}")
+    arrays = [_real(a, name) for a, name in ((points, "points"), (normals, "normals"), (mu, "mu"))]
+    if center is None:
+        center = _NO_CENTER
+    else:
+        center = _real(center, "center")
+        if center.shape != (3,):
+            raise ValueError(f"center must be a point of shape (3,), got {center.shape}")
+    if scale is None:
+        scale = 0.0
+    elif (isinstance(scale, (bool, np.bool_)) or not isinstance(scale, (int, float, np.number))
+          or not math.isfinite(scale) or not scale > 0):
+        raise ValueError(f"scale must be a finite number > 0, got {scale!r}")
+    kernel = _compiled or _compile()
+    if kernel is None:
+        raise RuntimeError("the compiled path is not available (numba missing or broken)")
+    return kernel(*arrays, int(m), center, float(scale))
+
+
+def _real(value, name):
+    """A C-contiguous float64 copy (or view) of a finite real array."""
+    arr = np.asarray(value)
+    if arr.dtype.kind not in "biuf":
+        raise ValueError(f"{name} must be an array of real numbers, got dtype {arr.dtype}")
+    arr = np.ascontiguousarray(arr, dtype=float)
+    if not np.isfinite(arr).all():
+        raise ValueError(f"{name} must be finite (no NaN or inf)")
+    return arr
 
 
 def hard_grasp_of(contacts, m, center=None, scale=None):
-    """`hard_grasp` of a `ContactSet` with ``contacts.all_hard`` (its shapes need no check)."""
+    """`hard_grasp` of a `ContactSet` with ``contacts.all_hard``, or None without numba.
+
+    The contact set's arrays are C-contiguous float64 by construction (others
+    are converted) and `center`, `scale` come validated
+    (`wrenches.reference`), so nothing is checked here. None (and the compiled path switched off) when numba
+    cannot be imported or compile the kernel.
+    """
     kernel = _compiled or _compile()
-    return _call(kernel, contacts.points, contacts.normals, contacts.friction, m,
-                 _NO_CENTER if center is None else center, 0.0 if scale is None else scale)
-
-
-def _call(kernel, points, normals, mu, m, center, scale):
+    if kernel is None:
+        return None
+    arrays = (contacts.points, contacts.normals, contacts.friction)
+    center = _NO_CENTER if center is None else center
+    scale = 0.0 if scale is None else scale
     try:
-        return kernel(points, normals, mu, m, center, scale)
-    except TypeError:  # not C-contiguous float64 arrays: convert, then the one signature fits
-        return kernel(*(np.ascontiguousarray(a, dtype=float) for a in (points, normals, mu)),
-                      int(m), np.ascontiguousarray(center, dtype=float), float(scale))
+        return kernel(*arrays, m, center, scale)
+    except TypeError:  # arrays of a ContactSet built around the constructor: make them fit
+        return kernel(*(np.ascontiguousarray(a, dtype=float) for a in arrays), m,
+                      np.ascontiguousarray(center, dtype=float), scale)
 
 
 def _compile():
@@ -196,20 +235,31 @@ def _compile():
 
     One explicit signature means one compile whatever the arrays' flags;
     numba's disk cache makes later processes load it instead. Where no
-    cache directory is writable, it is compiled without a cache.
+    cache directory is writable, it is compiled without a cache. When numba
+    fails to import or to compile, the compiled path is switched off with a
+    warning and None returned.
     """
-    global _compiled
-    import numba
-    from numba import types
+    global _compiled, _ENABLED
+    with _LOCK:
+        if _compiled is not None or not _HAVE_NUMBA:
+            return _compiled
+        try:
+            import numba
+            from numba import types
 
-    matrix = types.Array(types.float64, 2, "C", readonly=True)
-    vector = types.Array(types.float64, 1, "C", readonly=True)
-    signature = (matrix, matrix, vector, types.int64, vector, types.float64)
-    try:
-        _compiled = numba.njit(signature, cache=True, nogil=True)(_hard_grasp)
-    except RuntimeError:  # numba found no writable cache directory
-        _compiled = numba.njit(signature, cache=False, nogil=True)(_hard_grasp)
-    return _compiled
+            matrix = types.Array(types.float64, 2, "C", readonly=True)
+            vector = types.Array(types.float64, 1, "C", readonly=True)
+            signature = (matrix, matrix, vector, types.int64, vector, types.float64)
+            try:
+                _compiled = numba.njit(signature, cache=True, nogil=True)(_hard_grasp)
+            except RuntimeError:  # numba found no writable cache directory
+                _compiled = numba.njit(signature, cache=False, nogil=True)(_hard_grasp)
+        except Exception as exc:  # a numba that cannot import (version mismatch) or compile
+            _ENABLED = False
+            warnings.warn(f"closure.kernels: compiled path off, numpy path used ({exc!r})",
+                          RuntimeWarning, stacklevel=3)
+            return None
+        return _compiled
 
 
 __all__ = ["enabled", "set_enabled", "hard_grasp", "hard_grasp_of"]

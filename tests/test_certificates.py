@@ -32,6 +32,19 @@ def test_cone_slacks_generators_and_soc_blocks():
     assert np.allclose(cone_slacks(v, basis), [0.7, 0.0, -1.0])
 
 
+def test_cone_slacks_of_hard_blocks_only():
+    # three hard contacts: blocks of 3 columns with no generator before them (the fast path)
+    cs = ContactSet(np.eye(3), -np.eye(3), friction=0.5)
+    basis = cone_basis(cs, "exact")
+    assert basis.block == 3 and basis.n_nonneg == 0
+    v = np.array([5.0, 3.0, 4.0, 1.0, 0.0, -2.0, 2.0, -1e-3, 0.0])
+    # (5, 3, 4): 5 − 5 = 0; (1, 0, −2): 1 − 2 = −1; (2, −1e-3, 0): 2 − 1e-3
+    assert np.allclose(cone_slacks(v, basis), [0.0, -1.0, 2.0 - 1e-3], atol=1e-15)
+    # 1e200 squared overflows: (2e200, 1e200, 1e200) has slack (2 − √2)·1e200, finite
+    big = np.array([2e200, 1e200, 1e200, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0])
+    assert np.allclose(cone_slacks(big, basis), [(2 - np.sqrt(2)) * 1e200, 1.0, 1.0])
+
+
 def test_cone_slacks_polyhedral_is_identity():
     basis = cone_basis(antipodal(), 8)
     v = np.array([0.1, -0.2, 0.3, 0.4])

@@ -16,7 +16,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from closure import ContactSet, equilibrium, force_closure, kernels
+from closure import ContactSet, equilibrium, examples, force_closure, kernels
 from closure.cones import cone_basis
 from closure.programs import margin_values
 from closure.wrenches import basis_wrenches, reference
@@ -24,7 +24,7 @@ from closure.wrenches import basis_wrenches, reference
 from closure_checks import (assert_closed_certificate, assert_unresisted_certificate,
                             make_grasp, random_grasp, wrench_of)
 
-pytestmark = pytest.mark.skipif(not kernels.enabled(), reason="numba not installed or CLOSURE_JIT=0")
+compiled = pytest.mark.skipif(not kernels.enabled(), reason="numba not installed or CLOSURE_JIT=0")
 
 PROPS = settings(max_examples=40, deadline=None, derandomize=True,
                  suppress_health_check=[HealthCheck.too_slow])
@@ -55,6 +55,7 @@ def assert_same(got, want, rtol=1e-12):
 
 
 # ------------------------------------------------------------ against the numpy path
+@compiled
 @PROPS
 @given(st.integers(0, 10**6), st.integers(1, 8), st.sampled_from(["exact", 3, 4, 8]),
        st.booleans())
@@ -69,6 +70,7 @@ def test_kernel_equals_numpy_path(seed, k, cone, given_reference):
     assert_same(got, numpy_path(cs, cone, center, scale))
 
 
+@compiled
 @pytest.mark.parametrize("normal", [
     [0, 0, 1], [0, 0, -1], [1, 0, 0], [0, 1, 0], [0, 1, -0.0], [1, 1, -0.0],
     [1e-9, 0, -1], [-1e-9, 1e-9, -1], [0.3, -0.4, -1e-14],
@@ -84,6 +86,7 @@ def test_frame_branches_equal_numpy(normal, cone):
 
 
 # ------------------------------------------------------------ against DESIGN.md by hand
+@compiled
 def test_kernel_geometry_by_hand():
     cs = grasp(7, 5)
     k = len(cs)
@@ -113,6 +116,7 @@ def test_kernel_geometry_by_hand():
     assert np.isclose(low, lam[0], atol=1e-12) and np.isclose(high, lam[-1], rtol=1e-12)
 
 
+@compiled
 def test_polyhedral_edges_by_hand():
     # edge j of contact i: n + μ(cos θ_j u + sin θ_j v), θ_j = 2πj/m, normal part 1, tangent μ
     cs = grasp(3, 3)
@@ -129,6 +133,7 @@ def test_polyhedral_edges_by_hand():
 
 
 # ------------------------------------------------------------ inputs
+@compiled
 def test_array_layouts_give_the_same_answer():
     cs = grasp(11, 4)
     want = kernels.hard_grasp(cs.points, cs.normals, cs.friction, 8)
@@ -144,17 +149,42 @@ def test_array_layouts_give_the_same_answer():
     assert_same(got, numpy_path(ints, 4))
 
 
-@pytest.mark.parametrize("args, name", [
-    ((np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0), 0), "points"),
-    ((np.zeros((2, 2)), np.zeros((2, 2)), np.ones(2), 0), "points"),
-    ((np.zeros((2, 3)), np.zeros((3, 3)), np.ones(2), 0), "normals"),
-    ((np.zeros((2, 3)), np.ones((2, 3)), np.ones(3), 0), "mu"),
-    ((np.zeros((2, 3)), np.ones((2, 3)), np.ones(2), 2), "m"),
-    ((np.zeros((2, 3)), np.ones((2, 3)), np.ones(2), 0, np.zeros(2)), "center"),
+def test_contact_arrays_are_c_contiguous_whatever_the_input():
+    # the compiled signature takes C-contiguous arrays: a Fortran-ordered or strided input
+    # must not send every call down the conversion path
+    P, N = random_grasp(np.random.default_rng(4), 3, 5)
+    for points, normals in ((np.asfortranarray(P), np.asfortranarray(N)), (P.T.copy().T, N),
+                            (np.repeat(P, 2, axis=0)[::2], np.repeat(N, 2, axis=0)[::2])):
+        cs = ContactSet(points, normals, friction=0.5)
+        assert cs.points.flags.c_contiguous and cs.normals.flags.c_contiguous
+        for sub in (cs[[0, 2, 4]], cs[1:3], cs + cs, cs.transformed(np.eye(3), [1.0, 0, 0])):
+            assert sub.points.flags.c_contiguous and sub.normals.flags.c_contiguous
+
+
+_GOOD = (np.zeros((2, 3)), np.ones((2, 3)), np.ones(2))
+
+
+@compiled
+@pytest.mark.parametrize("args, kwargs, name", [
+    ((np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0), 0), {}, "points"),
+    ((np.zeros((2, 2)), np.zeros((2, 2)), np.ones(2), 0), {}, "points"),
+    ((np.zeros((2, 3)), np.zeros((3, 3)), np.ones(2), 0), {}, "normals"),
+    ((np.zeros((2, 3)), np.ones((2, 3)), np.ones(3), 0), {}, "mu"),
+    ((*_GOOD, 2), {}, "m"),
+    ((*_GOOD, 3.5), {}, "m"),
+    ((*_GOOD, np.float64(5.0)), {}, "m"),
+    ((*_GOOD, True), {}, "m"),
+    ((*_GOOD, 0), {"center": np.zeros(2)}, "center"),
+    ((*_GOOD, 0), {"center": [0.0, np.nan, 0.0]}, "center"),
+    ((*_GOOD, 0), {"scale": "2.0"}, "scale"),
+    ((*_GOOD, 0), {"scale": -1.0}, "scale"),
+    ((*_GOOD, 0), {"scale": float("nan")}, "scale"),
+    ((np.zeros((2, 3)) + 1j, *_GOOD[1:], 0), {}, "points"),
+    ((np.full((2, 3), np.inf), *_GOOD[1:], 0), {}, "points"),
 ])
-def test_bad_input_names_the_argument(args, name):
+def test_bad_input_names_the_argument(args, kwargs, name):
     with pytest.raises(ValueError, match=name):
-        kernels.hard_grasp(*args)
+        kernels.hard_grasp(*args, **kwargs)
 
 
 # ------------------------------------------------------------ the analyses, on and off
@@ -168,6 +198,7 @@ def answers(cs, cone, **kw):
     return on, off
 
 
+@compiled
 @PROPS
 @given(st.integers(0, 10**6), st.integers(2, 6), st.sampled_from(["exact", 4, 8]),
        st.floats(0.1, 1.0))
@@ -185,6 +216,7 @@ def test_force_closure_same_with_and_without_kernel(seed, k, cone, mu):
         assert_unresisted_certificate(on, cs, cone)
 
 
+@compiled
 def test_given_center_and_scale_reach_the_kernel():
     cs = grasp(5, 4)
     on, off = answers(cs, "exact", center=[0.3, -0.2, 1.0], scale=2.5)
@@ -196,6 +228,7 @@ def test_given_center_and_scale_reach_the_kernel():
     assert on.closed == off.closed and np.isclose(on.margin, off.margin, atol=1e-7)
 
 
+@compiled
 def test_bad_center_is_still_a_value_error():
     cs = grasp(5, 4)
     with pytest.raises(ValueError, match="center"):
@@ -204,21 +237,29 @@ def test_bad_center_is_still_a_value_error():
         force_closure(cs, scale=-1.0)
 
 
-def test_equilibrium_same_with_and_without_kernel():
-    # four hard fingers on a sphere, μ = 0.5, holding the object against gravity (0, 0, −1)
-    cs = make_grasp(2, 3, 4, 0.5)
-    load = np.array([0.0, 0.0, -1.0, 0.0, 0.0, 0.0])
-    on = equilibrium(cs, load, objective="max_normal")
+@compiled
+@pytest.mark.parametrize("objective", ["feasible", "max_normal", "sum_squares"])
+def test_equilibrium_same_with_and_without_kernel(objective):
+    # three hard fingers at 120° on a sphere's equator, μ = 0.5, are in force closure, so
+    # every load, here gravity (0, 0, −1) and a torque about z, can be resisted: feasible
+    cs = examples.sphere_three(0.5)
+    load = np.array([0.0, 0.0, -1.0, 0.0, 0.0, 0.2])
+    on = equilibrium(cs, load, objective=objective)
     previous = kernels.set_enabled(False)
     try:
-        off = equilibrium(cs, load, objective="max_normal")
+        off = equilibrium(cs, load, objective=objective)
     finally:
         kernels.set_enabled(previous)
-    assert on.feasible == off.feasible
-    if on.feasible:
+    assert on.feasible and off.feasible
+    # the forces balance the load: Σ fᵢ = −f_ext (checked here with the forces alone)
+    assert np.allclose(on.forces.sum(axis=0), -load[:3], atol=1e-6)
+    if objective != "feasible":  # the optimum is unique in value
         assert np.isclose(on.max_normal, off.max_normal, rtol=1e-6)
+    if objective == "sum_squares":  # strictly convex: the forces themselves are unique
+        assert np.allclose(on.forces, off.forces, atol=1e-6)
 
 
+@compiled
 def test_set_enabled_returns_the_previous_state():
     assert kernels.set_enabled(False) is True
     try:
@@ -228,8 +269,42 @@ def test_set_enabled_returns_the_previous_state():
     assert kernels.enabled()
 
 
-def test_environment_switch_turns_the_kernel_off():
+@pytest.mark.parametrize("value", ["0", "false", "No", " off "])
+def test_environment_switch_turns_the_kernel_off(value):
     code = ("import closure.kernels as k, sys; import closure; "
             "sys.exit(0 if not k.enabled() and 'numba' not in sys.modules else 1)")
-    env = dict(os.environ, CLOSURE_JIT="0")
+    env = dict(os.environ, CLOSURE_JIT=value)
     assert subprocess.run([sys.executable, "-c", code], env=env).returncode == 0
+
+
+_BROKEN = """
+import warnings, numpy as np
+from closure import ContactSet, force_closure, kernels
+cs = ContactSet([[1, 0, 0], [-1, 0, 0], [0, 1, 0]], [[-1, 0, 0], [1, 0, 0], [0, -1, 0]],
+                friction=0.5)
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always")
+    result = force_closure(cs)
+assert not kernels.enabled()
+assert any("numpy path" in str(w.message) for w in caught)
+print(result.closed)
+"""
+
+
+def test_a_numba_that_cannot_import_falls_back_to_numpy(tmp_path):
+    # a numba built for another numpy fails on import: the analyses must still answer
+    fake = tmp_path / "numba"
+    fake.mkdir()
+    (fake / "__init__.py").write_text('raise ImportError("built for another numpy")\n')
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(tmp_path), os.environ.get(
+        "PYTHONPATH", "")]), CLOSURE_JIT="1")
+    run = subprocess.run([sys.executable, "-c", _BROKEN], env=env, capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    # the expected decision is the numpy path's, computed here with the kernel switched off
+    previous = kernels.set_enabled(False)
+    try:
+        want = force_closure(ContactSet([[1, 0, 0], [-1, 0, 0], [0, 1, 0]],
+                                        [[-1, 0, 0], [1, 0, 0], [0, -1, 0]], friction=0.5))
+    finally:
+        kernels.set_enabled(previous)
+    assert run.stdout.split()[-1] == str(want.closed)
