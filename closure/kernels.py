@@ -230,6 +230,15 @@ def hard_grasp_of(contacts, m, center=None, scale=None):
                       np.ascontiguousarray(center, dtype=float), scale)
 
 
+def warm():
+    """Compile (or load from the disk cache) the kernel now, when enabled; True if ready.
+
+    For processes that fork workers: a parent that warmed the kernel hands
+    it to every child, which then need not import numba and read the cache.
+    """
+    return enabled() and (_compiled or _compile()) is not None
+
+
 def _compile():
     """Compile `_hard_grasp` for one signature (C-contiguous float arrays, read-only or not).
 
@@ -262,4 +271,4 @@ def _compile():
         return _compiled
 
 
-__all__ = ["enabled", "set_enabled", "hard_grasp", "hard_grasp_of"]
+__all__ = ["enabled", "set_enabled", "warm", "hard_grasp", "hard_grasp_of"]

@@ -60,6 +60,13 @@ def pid_evaluate(contacts, metrics=("margin",), cone=8):
     return {"pid": float(os.getpid())}
 
 
+def kernel_loaded_before_any_grasp():
+    """In a fresh worker: is the compiled kernel of closure.kernels already in memory?"""
+    from closure import kernels
+
+    return kernels._compiled is not None
+
+
 class Unpicklable(ContactSet):
     """A ContactSet that refuses to travel to another process."""
 
@@ -479,3 +486,15 @@ def test_all_rows_failing_keep_the_metric_columns():
 def test_unpicklable_evaluator_on_a_process_pool(pool):
     with pytest.raises(ValueError, match="evaluate must be picklable"):
         evaluate_many(random_grasps(2), evaluate=lambda c, **kw: {}, executor=pool)
+
+
+def test_forkserver_workers_start_with_the_compiled_kernel():
+    # the server preloads closure.batch.warm_kernels: workers forked from it hold the kernel
+    # before their first grasp, instead of importing numba and reading its cache each
+    from closure import kernels
+
+    if not kernels.enabled() or "forkserver" not in __import__("multiprocessing").get_all_start_methods():
+        pytest.skip("needs numba and the forkserver start method")
+    assert "closure.batch.warm_kernels" in batch.workers._preload_modules()
+    with process_pool(2, start_method="forkserver") as ex:
+        assert ex.submit(kernel_loaded_before_any_grasp).result(timeout=120)

@@ -260,6 +260,16 @@ def test_equilibrium_same_with_and_without_kernel(objective):
 
 
 @compiled
+def test_warm_loads_the_kernel_unless_switched_off():
+    assert kernels.warm() and kernels._compiled is not None
+    previous = kernels.set_enabled(False)
+    try:
+        assert not kernels.warm()
+    finally:
+        kernels.set_enabled(previous)
+
+
+@compiled
 def test_set_enabled_returns_the_previous_state():
     assert kernels.set_enabled(False) is True
     try:

@@ -50,10 +50,12 @@ Start method of `process_pool`
     not: fork 0.03 s, but it copies the parent with its threads (HiGHS's
     pool, which solvers/highs_.py resets in children; tqdm's monitor; a Dask
     client's event loop) and whatever locks they hold (Python 3.12 warns,
-    3.14 no longer defaults to it); spawn 0.6-0.7 s for every pool (each
-    worker imports numpy, scipy and the solvers); forkserver 0.5 s once per
-    process, its server importing closure, closure.metrics and the solver
-    backends, then 0.06 s per pool, and never a threaded parent forked.
+    3.14 no longer defaults to it); spawn 1.0-1.1 s for every pool (each
+    worker imports numpy, scipy, the solvers and numba, and loads the
+    compiled kernel of `closure.kernels` from numba's disk cache);
+    forkserver 0.75 s once per process, its server importing closure,
+    closure.metrics, the solver backends and the kernel, then 0.04 s per
+    pool, and never a threaded parent forked.
     Tables in benchmarks/README.md, "Batch evaluation (issue 6)".
 
 Progress

@@ -21,7 +21,7 @@ CHUNKS_PER_WORKER = 4
 #: Chunks in flight per worker.
 IN_FLIGHT_PER_WORKER = 4
 
-_PRELOAD = ["closure", "closure.metrics"]
+_PRELOAD = ["closure", "closure.metrics", "closure.batch.warm_kernels"]
 
 
 # ------------------------------------------------------------------ public helpers
@@ -32,8 +32,8 @@ def process_pool(max_workers=None, start_method=None):
 
     start_method: None (`DEFAULT_START_METHOD`, "forkserver", falling back to
     "spawn" where the platform has no forkserver), "forkserver", "spawn" or
-    "fork". With forkserver the server preloads closure and closure.metrics,
-    so each worker starts with them imported.
+    "fork". With forkserver the server preloads closure, closure.metrics and
+    the compiled kernel of `closure.kernels`, so each worker starts with them.
     """
     import multiprocessing as mp
 

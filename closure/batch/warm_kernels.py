@@ -1,0 +1,10 @@
+"""Preloaded by the forkserver of `process_pool`: the compiled kernel, loaded once.
+
+Importing this module calls `closure.kernels.warm()`, so every worker the
+server forks starts with the kernel of `force_closure` in memory instead of
+importing numba and reading its disk cache (~0.35 s a worker).
+"""
+
+from .. import kernels
+
+kernels.warm()
