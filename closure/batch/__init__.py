@@ -46,7 +46,7 @@ Chunks
 
 Start method of `process_pool`
     "forkserver" by default. Throughput is the same for every start method
-    (310-340 grasps/s on 2 processes against 164 serially); start-up is
+    (~500 grasps/s on 2 processes against ~255 serially); start-up is
     not: fork 0.03 s, but it copies the parent with its threads (HiGHS's
     pool, which solvers/highs_.py resets in children; tqdm's monitor; a Dask
     client's event loop) and whatever locks they hold (Python 3.12 warns,
