@@ -52,8 +52,9 @@ def _setup(contacts, cone, center, scale):
 def _setup_with_values(contacts, cone, center, scale):
     """`_setup`, then (margin nonzeros, λ_min, λ_max of W Wᵀ) or None.
 
-    All-hard spatial grasps go through the compiled `kernels.hard_grasp`,
-    which gives the last three as well; every other grasp through numpy.
+    All-hard spatial grasps go through the compiled `kernels.hard_grasp_of`
+    (when numba is there and the path is on), which gives the last three as
+    well; every other grasp through numpy.
     """
     if not isinstance(contacts, ContactSet):
         raise ValueError(f"contacts must be a ContactSet, got {type(contacts).__name__}")
