@@ -217,6 +217,18 @@ def test_force_closure_same_with_and_without_kernel(seed, k, cone, mu):
 
 
 @compiled
+@pytest.mark.parametrize("name, contacts, cone", [
+    case for case in examples.catalog() if case[1].all_hard])
+def test_textbook_grasps_same_with_and_without_kernel(name, contacts, cone):
+    # the spatial hard-contact grasps of `closure demo`: three at 120° on a sphere (closed,
+    # margin 1/3 exact), two on a box (rank 5: not closed), each on both paths
+    on, off = answers(contacts, cone)
+    assert on.closed == off.closed and on.backend == off.backend
+    assert (np.isnan(on.margin) and np.isnan(off.margin)) or np.isclose(on.margin, off.margin,
+                                                                        atol=1e-7)
+
+
+@compiled
 def test_given_center_and_scale_reach_the_kernel():
     cs = grasp(5, 4)
     on, off = answers(cs, "exact", center=[0.3, -0.2, 1.0], scale=2.5)
