@@ -154,9 +154,9 @@ def hard_grasp(points, normals, mu, m, center=None, scale=None):
     m : int
         0 for exact cones, else the number of edges (≥ 3).
     center : (3,) array, optional
-        A validated reference point (default: the mean of the points).
+        The torque reference point (default: the mean of the points).
     scale : float, optional
-        A validated scale ρ > 0 (default: the largest ‖pᵢ − c‖).
+        The torque scale ρ > 0 (default: the largest ‖pᵢ − c‖).
 
     Returns
     -------
@@ -213,9 +213,9 @@ def hard_grasp_of(contacts, m, center=None, scale=None):
     """`hard_grasp` of a `ContactSet` with ``contacts.all_hard``, or None without numba.
 
     The contact set's arrays are C-contiguous float64 by construction (others
-    are converted) and `center`, `scale` come validated
-    (`wrenches.reference`), so nothing is checked here. None (and the compiled path switched off) when numba
-    cannot be imported or compile the kernel.
+    are converted) and `center`, `scale` come validated by
+    `wrenches.reference`, so nothing is checked here. None, with the
+    compiled path switched off, when numba cannot import or compile.
     """
     kernel = _compiled or _compile()
     if kernel is None:
