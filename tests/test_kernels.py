@@ -7,6 +7,7 @@ Duff et al., inscribed edges); `force_closure` must answer the same with the
 compiled path on and off.
 """
 
+import contextlib
 import os
 import subprocess
 import sys
@@ -188,13 +189,19 @@ def test_bad_input_names_the_argument(args, kwargs, name):
 
 
 # ------------------------------------------------------------ the analyses, on and off
-def answers(cs, cone, **kw):
-    on = force_closure(cs, cone=cone, **kw)
+@contextlib.contextmanager
+def kernel_off():
     previous = kernels.set_enabled(False)
     try:
-        off = force_closure(cs, cone=cone, **kw)
+        yield
     finally:
         kernels.set_enabled(previous)
+
+
+def answers(cs, cone, **kw):
+    on = force_closure(cs, cone=cone, **kw)
+    with kernel_off():
+        off = force_closure(cs, cone=cone, **kw)
     return on, off
 
 
@@ -220,12 +227,20 @@ def test_force_closure_same_with_and_without_kernel(seed, k, cone, mu):
 @pytest.mark.parametrize("name, contacts, cone", [
     case for case in examples.catalog() if case[1].all_hard])
 def test_textbook_grasps_same_with_and_without_kernel(name, contacts, cone):
-    # the spatial hard-contact grasps of `closure demo`: three at 120° on a sphere (closed,
-    # margin 1/3 exact), two on a box (rank 5: not closed), each on both paths
+    # the spatial hard-contact grasps of `closure demo`, each on both paths:
+    # - three at 120° on a sphere's equator, μ = 0.5: equal normal forces 1/3 are an internal
+    #   force; exact cones: margin 1/3 (tangential parts only lower c − ‖a‖); 8 edges: the
+    #   24 weights sum to the unit normal total, so min ≤ 1/24, reached by equal weights
+    #   (each ring of inscribed edges sums to 8n): margin 1/24;
+    # - two on opposite box faces: no torque about the axis joining them, rank 5, not closed
+    want = {"exact": 1 / 3, 8: 1 / 24}
     on, off = answers(contacts, cone)
-    assert on.closed == off.closed and on.backend == off.backend
-    assert (np.isnan(on.margin) and np.isnan(off.margin)) or np.isclose(on.margin, off.margin,
-                                                                        atol=1e-7)
+    for result in (on, off):
+        if contacts.points.shape[0] == 3:
+            assert result.closed and np.isclose(result.margin, want[cone], atol=1e-6)
+        else:
+            assert not result.closed and result.rank == 5
+    assert on.backend == off.backend
 
 
 @compiled
@@ -257,11 +272,8 @@ def test_equilibrium_same_with_and_without_kernel(objective):
     cs = examples.sphere_three(0.5)
     load = np.array([0.0, 0.0, -1.0, 0.0, 0.0, 0.2])
     on = equilibrium(cs, load, objective=objective)
-    previous = kernels.set_enabled(False)
-    try:
+    with kernel_off():
         off = equilibrium(cs, load, objective=objective)
-    finally:
-        kernels.set_enabled(previous)
     assert on.feasible and off.feasible
     # the forces balance the load: Σ fᵢ = −f_ext (checked here with the forces alone)
     assert np.allclose(on.forces.sum(axis=0), -load[:3], atol=1e-6)
@@ -323,10 +335,7 @@ def test_a_numba_that_cannot_import_falls_back_to_numpy(tmp_path):
     run = subprocess.run([sys.executable, "-c", _BROKEN], env=env, capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     # the expected decision is the numpy path's, computed here with the kernel switched off
-    previous = kernels.set_enabled(False)
-    try:
+    with kernel_off():
         want = force_closure(ContactSet([[1, 0, 0], [-1, 0, 0], [0, 1, 0]],
                                         [[-1, 0, 0], [1, 0, 0], [0, -1, 0]], friction=0.5))
-    finally:
-        kernels.set_enabled(previous)
     assert run.stdout.split()[-1] == str(want.closed)
