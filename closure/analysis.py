@@ -13,76 +13,52 @@ total) by at most `MARGIN_CHECK`·(1 + |s|).
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 
 import numpy as np
-from scipy.linalg.lapack import dgesdd as _gesdd
-from scipy.linalg.lapack import dsyev as _syev
 
 import solvers
 
-from .certificates import Certificate, check_internal_force, check_unresisted, cone_slacks
-from . import kernels
-from .cones import check_cone, cone_basis, hard_basis_of
+from .certificates import Certificate, check_balance, check_internal_force, check_unresisted
+from .cones import ConeBasis, check_cone
 from .contacts import ContactSet
+from .errors import CertificateError
 from .programs import (equilibrium_program, margin_program, margin_structure, margin_values,
                        separating_program)
+from .programs.equilibrium import OBJECTIVES
+from .rank import wrench_rank
 from .results import ClosureResult, EquilibriumResult
-from .wrenches import basis_wrenches, reference
-
-#: relative threshold on singular values below which W is rank deficient
-RANK_TOL = 1e-9
-#: allowed dual-cone violation of a unit unresisted-wrench direction
-CERT_TOL = 1e-6
-#: a margin s may exceed the smallest interior slack of its own internal force
-#: (unit normal total), the margin that force reaches, by at most this × (1 + |s|):
-#: honest answers stay below 2e-5 (OSQP; Clarabel 1e-8, simplex 1e-16)
-MARGIN_CHECK = 1e-4
+from .solving import FAST_SETTINGS, MARGIN_POOL, REUSE_MAX_COLUMNS, backend_order, options_key, take
+from .tolerances import CERT_TOL, MARGIN_CHECK
+from .wrenches import grasp_arrays
 
 
-class CertificateError(RuntimeError):
-    """No backend produced an answer whose certificate passes the numpy check."""
-
-
-def _setup(contacts, cone, center, scale):
-    """(cone, basis, W, c, ρ) of a grasp."""
-    return _setup_with_values(contacts, cone, center, scale)[:5]
-
-
-def _setup_with_values(contacts, cone, center, scale):
-    """`_setup`, then (margin nonzeros, λ_min, λ_max of W Wᵀ) or None.
-
-    All-hard spatial grasps go through the compiled `kernels.hard_grasp_of`
-    (when numba is there and the path is on), which gives the last three as
-    well; every other grasp through numpy.
-    """
+def setup(contacts: ContactSet, cone, center=None, scale=None):
+    """(cone, `GraspArrays`) of a grasp: the cone checked, the arrays of `grasp_arrays`."""
     if not isinstance(contacts, ContactSet):
         raise ValueError(f"contacts must be a ContactSet, got {type(contacts).__name__}")
     cone = check_cone(cone)
-    if contacts.all_hard and kernels.enabled():
-        given = (None, None)
-        if (center is not None or scale is not None or contacts.center is not None
-                or contacts.scale is not None):
-            given = reference(contacts, center, scale)
-        out = kernels.hard_grasp_of(contacts, 0 if cone == "exact" else cone, *given)
-        if out is not None:
-            c, rho, columns, W, values, low, high = out
-            return cone, hard_basis_of(columns, len(contacts), cone), W, c, rho, (values, low, high)
-    c, rho = reference(contacts, center, scale)
-    basis = cone_basis(contacts, cone)
-    W = basis_wrenches(contacts, basis, c, rho)
-    return cone, basis, W, c, rho, None
+    return cone, grasp_arrays(contacts, cone, center, scale)
 
 
-def _check_tol(tol):
-    tol = float(tol)
-    if not math.isfinite(tol) or tol < 0:
+def check_tol(tol) -> float:
+    """The margin threshold as a float; ValueError unless a finite number >= 0."""
+    if isinstance(tol, (bool, np.bool_, str, bytes)):
         raise ValueError(f"tol must be a finite number >= 0, got {tol!r}")
-    return tol
+    try:
+        value = float(tol)
+    except (TypeError, ValueError):
+        raise ValueError(f"tol must be a finite number >= 0, got {tol!r}") from None
+    if not math.isfinite(value) or value < 0:
+        raise ValueError(f"tol must be a finite number >= 0, got {tol!r}")
+    return value
 
 
-def contact_forces(contacts, basis, weights):
-    """Per-contact forces (k, d) and torsional moments (k,) from basis weights."""
+def contact_forces(contacts: ContactSet, basis: ConeBasis, weights: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """Per-contact forces (k, d) and torsional moments (k,) from basis weights.
+
+    fᵢ = Σ_j x_j f_j and τᵢ = Σ_j x_j τ_j over the columns j of contact i.
+    """
     k, d = len(contacts), contacts.dim
     r = basis.block
     if r:
@@ -98,70 +74,12 @@ def contact_forces(contacts, basis, weights):
     return forces, torsion
 
 
-def _singular_values(W):
-    """Singular values of W, descending (LAPACK's gesdd without numpy's wrapper)."""
-    A = W if W.flags.f_contiguous else W.T
-    _, sigma, _, info = _gesdd(A, compute_uv=0)
-    return sigma if info == 0 else np.linalg.svd(W, compute_uv=False)
-
-
-#: λ_min(W Wᵀ) / λ_max above which the Gram matrix decides full rank
-GRAM_SCREEN = 1e-6
-
-
-def _rank(W):
-    """(rank, σ_min, rank tolerance) of W, σ_min the d_w-th singular value.
-
-    Well-conditioned W (λ_min(W Wᵀ) > 1e-6 λ_max, i.e. σ_min > 1e-3 σ_max)
-    are decided from the eigenvalues of the d_w × d_w Gram matrix: their
-    error is O(N ε λ_max), so σ_min = √λ_min is then accurate to ~1e-8
-    relative. Every other W gets a full SVD.
-    """
-    d_w, N = W.shape
-    if N >= d_w:
-        lam, _, info = _syev(W @ W.T, compute_v=0)
-        if info == 0:
-            screened = _gram_rank(lam[0], lam[-1], d_w)
-            if screened is not None:
-                return screened
-    sigma = _singular_values(W) if N else np.zeros(0)
-    if sigma.size < d_w:
-        sigma = np.concatenate([sigma, np.zeros(d_w - sigma.size)])
-    top = sigma[0] if sigma.size else 0.0
-    rank = int((sigma > RANK_TOL * max(1.0, top)).sum())
-    return rank, float(sigma[d_w - 1]), RANK_TOL * max(1.0, top)
-
-
-def _gram_rank(low, high, d_w):
-    """`_rank` from the extreme eigenvalues of W Wᵀ when they decide it, else None."""
-    if low > GRAM_SCREEN * high > 0:
-        return d_w, math.sqrt(low), RANK_TOL * max(1.0, math.sqrt(high))
-    return None
-
-
-@lru_cache(maxsize=256)
-def _backend_order(kind, solver):
-    """The requested (or default) backend, then up to two direct ones to retry with."""
-    first = solver if solver is not None else solvers.default_backend(kind)
-    order = [first]
-    for name in solvers.registry.DEFAULT_ORDER[kind]:
-        if len(order) >= 3:
-            break
-        if name == first or name not in solvers.registry.DIRECT_BACKENDS:
-            continue
-        try:
-            if kind in solvers.get_backend(name).classes:
-                order.append(name)
-        except solvers.SolverError:
-            continue
-    return tuple(order)
-
-
-def force_closure(contacts, cone="exact", solver=None, tol=1e-7, center=None, scale=None,
-                  **options) -> ClosureResult:
+def force_closure(contacts: ContactSet, cone="exact", solver: str | None = None,
+                  tol: float = 1e-7, center=None, scale=None, **options) -> ClosureResult:
     """Decide force closure of a grasp (Murray, Li and Sastry, Prop. 5.2).
 
-    Solves DESIGN.md's margin program: maximise s subject to W x = 0,
+    Solves the margin program (`closure.programs.margin_program`;
+    docs/conventions.md, "Force closure"): maximise s subject to W x = 0,
     Σ normal forces = 1, x − s·e ∈ K; closed ⇔ s* > tol and rank W = d_w.
     Exact 3D friction cones make it an SOCP, polyhedral cones (cone=m) and
     frictionless contacts an LP; in the plane the cone is always the exact
@@ -188,29 +106,26 @@ def force_closure(contacts, cone="exact", solver=None, tol=1e-7, center=None, sc
         polyhedral basis of exactly d_w + 1 generators, is decided from the
         SVD / null space of W without a solver (backend "rank"/"nullspace").
     """
-    tol = _check_tol(tol)
+    tol = check_tol(tol)
     if solver is not None:
         solvers.get_backend(solver)
-    cone, basis, W, c, rho, known = _setup_with_values(contacts, cone, center, scale)
-    return closure_of_matrix(contacts, basis, W, c, rho, cone, solver, tol, options, known)
+    cone, g = setup(contacts, cone, center, scale)
+    return closure_of_matrix(contacts, g.basis, g.W, g.center, g.scale, cone, solver, tol, options,
+                             g.gram)
 
 
-def closure_of_matrix(contacts, basis, W, c, rho, cone, solver, tol, options, known=None):
+def closure_of_matrix(contacts: ContactSet, basis: ConeBasis, W: np.ndarray, c, rho: float,
+                      cone, solver: str | None, tol: float, options: dict,
+                      gram: tuple[float, float] | None = None) -> ClosureResult:
     """Force closure from a cone basis and its (d_w, N) matrix of (generalized) wrenches.
 
     The decision, program and certificates of `force_closure`, for any W
     whose columns are the basis's generators (a rigid body's wrenches, a
-    chain's generalized forces). `known`, when given, is (margin program
-    nonzeros, λ_min, λ_max of W Wᵀ) already computed for this W.
+    chain's generalized forces). ``gram``, when given, is (λ_min, λ_max) of
+    W Wᵀ already computed for this W.
     """
     d_w, N = W.shape
-    values = None
-    ranked = None
-    if known is not None:
-        values, low, high = known
-        if N >= d_w:
-            ranked = _gram_rank(low, high, d_w)
-    rank, sigma_min, rank_tol = ranked or _rank(W)
+    rank, sigma_min, rank_tol = wrench_rank(W, gram)
     common = dict(rank=rank, wrench_dim=d_w, cone=cone, center=c, scale=rho, tol=tol)
     if rank < d_w:
         u = np.linalg.svd(W)[0][:, -1] if N else np.eye(d_w)[0]
@@ -223,10 +138,10 @@ def closure_of_matrix(contacts, basis, W, c, rho, cone, solver, tol, options, kn
     if "solver_tol" in options:
         options["tol"] = options.pop("solver_tol")
     kind = solvers.ProgramClass.LP if basis.is_polyhedral else solvers.ProgramClass.SOCP
-    order = _backend_order(kind, solver)
+    order = backend_order(kind, solver)
     reasons = []
     try:
-        sol = _pooled_margin(W, basis, order[0], options, values)
+        sol = _pooled_margin(W, basis, order[0], options)
     except solvers.SolverError as exc:
         sol, reasons = None, [f"{order[0]} (reused solver): {exc}"]
     if sol is not None:
@@ -246,49 +161,25 @@ def closure_of_matrix(contacts, basis, W, c, rho, cone, solver, tol, options, kn
     raise CertificateError("no backend gave a checkable force-closure answer: " + "; ".join(reasons))
 
 
-#: Settings of the pooled solvers, per backend. The margin program's columns
-#: are normalised (unit normal forces, torques over ρ), so equilibration is
-#: off, which also makes a reused solver's answer the same, to the last bit,
-#: as a fresh one's with these settings whatever grasp it was made for;
-#: presolve is off so that Clarabel accepts data updates; iterative
-#: refinement is off, which costs no accuracy on these programs (measured on
-#: 6000 random grasps against a solve at 1e-11) and detects infeasibility
-#: more reliably. Tolerances are Clarabel's defaults (or the user's).
-REUSE_SETTINGS = {"clarabel": {"presolve_enable": False, "equilibrate_enable": False,
-                               "iterative_refinement_enable": False}}
-#: larger margin programs get a fresh solver every time
-REUSE_MAX_COLUMNS = 1000
-_POOL = solvers.PreparedPool(size=16, per_key=2)
-
-
-def _pooled_margin(W, basis, name, options, values=None):
+def _pooled_margin(W, basis, name, options):
     """The margin program solved by a pooled solver of its structure, or None.
 
     Grasps with the same `margin_structure` (same dimension, cone models
-    and contact count) share one prepared solver per thread, given only
-    the new nonzeros of A, which saves Clarabel's setup and symbolic
-    factorisation. None when `name` has no `REUSE_SETTINGS`, the program
-    is large, or the options cannot be part of a key.
+    and contact count) share one prepared solver per thread
+    (`closure.solving.MARGIN_POOL`), given only the new nonzeros of A, which
+    saves the backend's setup and symbolic factorisation. None when `name`
+    has no `FAST_SETTINGS`, the program is large, or the options cannot be
+    part of a key.
     """
-    settings = REUSE_SETTINGS.get(name)
-    if settings is None or W.shape[1] > REUSE_MAX_COLUMNS:
+    if name not in FAST_SETTINGS or W.shape[1] > REUSE_MAX_COLUMNS:
         return None
-    given = ()
-    if options:
-        try:
-            given = tuple(sorted(options.items()))
-            hash(given)
-        except TypeError:
-            return None
-        settings = {**settings, **options}
+    given = options_key(options)
+    if given is None:
+        return None
     key = (name, margin_structure(W, basis), given)
-    prepared = _POOL.take(key)
-    if prepared is None:
-        prepared = solvers.prepare(margin_program(W, basis), name, **settings)
-        sol = prepared.solve()
-    else:
-        sol = prepared.solve(A=margin_values(W, basis) if values is None else values)
-    _POOL.give(key, prepared)
+    prepared, fresh = take(MARGIN_POOL, key, lambda: margin_program(W, basis), name, options)
+    sol = prepared.solve() if fresh else prepared.solve(A=margin_values(W, basis))
+    MARGIN_POOL.give(key, prepared)
     return sol
 
 
@@ -386,7 +277,8 @@ def _nullspace_closure(contacts, basis, W, sigma_min, rank_tol, common):
     return ClosureResult(False, margin, None, None, cert, None, backend="nullspace", **common)
 
 
-def form_closure(contacts, solver=None, tol=1e-7, center=None, scale=None, **options):
+def form_closure(contacts: ContactSet, solver: str | None = None, tol: float = 1e-7,
+                 center=None, scale=None, **options) -> ClosureResult:
     """First-order form closure: frictionless force closure on the same points and normals.
 
     The friction and model of `contacts` are ignored (Mason: frictionless
@@ -398,11 +290,9 @@ def form_closure(contacts, solver=None, tol=1e-7, center=None, scale=None, **opt
                          center=center, scale=scale, **options)
 
 
-_OBJECTIVES = ("feasible", "max_normal", "sum_squares")
-
-
-def equilibrium(contacts, wrench, cone="exact", objective="feasible", solver=None, center=None,
-                scale=None, **options) -> EquilibriumResult:
+def equilibrium(contacts: ContactSet, wrench, cone="exact", objective: str = "feasible",
+                solver: str | None = None, center=None, scale=None,
+                **options) -> EquilibriumResult:
     """Contact forces in the cones that balance an external wrench.
 
     Finds fᵢ ∈ Kᵢ with Σ wrench(fᵢ) + w_ext = 0, and among them, by
@@ -426,9 +316,10 @@ def equilibrium(contacts, wrench, cone="exact", objective="feasible", solver=Non
         Forces re-checked in numpy, or, when no forces exist, a certificate
         u (Wᵢᵀu ∈ Kᵢ*, uᵀw > 0).
     """
-    if objective not in _OBJECTIVES:
-        raise ValueError(f"objective must be one of {_OBJECTIVES}, got {objective!r}")
-    cone, basis, W, c, rho = _setup(contacts, cone, center, scale)
+    if objective not in OBJECTIVES:
+        raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
+    cone, g = setup(contacts, cone, center, scale)
+    basis, W, c, rho = g.basis, g.W, g.center, g.scale
     d_w, N = W.shape
     w = np.asarray(wrench, dtype=float)
     if w.shape != (d_w,) or not np.isfinite(w).all():
@@ -437,7 +328,7 @@ def equilibrium(contacts, wrench, cone="exact", objective="feasible", solver=Non
     w_scaled[contacts.dim:] /= rho
     program = equilibrium_program(W, basis, w_scaled, objective, len(contacts))
     reasons = []
-    for name in _backend_order(program.kind, solver):
+    for name in backend_order(program.kind, solver):
         sol = solvers.solve(program, name, **options)
         result, why = _interpret_equilibrium(contacts, basis, W, w_scaled, sol, objective,
                                              (cone, c, rho))
@@ -447,7 +338,7 @@ def equilibrium(contacts, wrench, cone="exact", objective="feasible", solver=Non
     raise CertificateError("no backend gave a checkable equilibrium answer: " + "; ".join(reasons))
 
 
-def _physical(cert, dim, rho):
+def physical_direction(cert: Certificate, dim: int, rho: float) -> Certificate:
     """The certificate direction in the units of the user's load (torque not scaled).
 
     A scaled wrench is D w with D = diag(1, 1/ρ) on the torque rows, so
@@ -462,13 +353,11 @@ def _physical(cert, dim, rho):
 def _interpret_equilibrium(contacts, basis, W, w, sol, objective, conventions):
     cone, c, rho = conventions
     d_w, N = W.shape
-    scale = 1.0 + float(np.abs(w).max(initial=0.0))
     if sol.status.is_optimal and sol.x is not None:
         x = sol.x[:N]
-        residual = float(np.linalg.norm(W @ x + w))
-        slack = float(cone_slacks(x, basis).min(initial=0.0))
-        if residual > 1e-6 * scale or slack < -1e-7 * scale:
-            return None, f"forces fail the check (residual={residual:.2e}, cone slack={slack:.2e})"
+        residual, _, why = check_balance(W, basis, x, w)
+        if why:
+            return None, why
         forces, torsion = contact_forces(contacts, basis, x)
         normal = np.einsum("ij,ij->i", forces, contacts.normals)
         return EquilibriumResult(True, forces, torsion, float(normal.max(initial=0.0)), objective,
@@ -479,7 +368,7 @@ def _interpret_equilibrium(contacts, basis, W, w, sol, objective, conventions):
         if norm > 0 and float(u @ w) / norm > 1e-9:
             cert, why = check_unresisted(W, basis, u, 0.0, CERT_TOL)
             if cert is not None:
-                cert = _physical(cert, contacts.dim, rho)
+                cert = physical_direction(cert, contacts.dim, rho)
                 return EquilibriumResult(False, None, None, float("nan"), objective, float("nan"),
                                          cert, sol, cone, c, rho, sol.backend), ""
             return None, f"infeasible but the certificate fails: {why}"
@@ -487,6 +376,5 @@ def _interpret_equilibrium(contacts, basis, W, w, sol, objective, conventions):
     return None, f"solver status {sol.status}"
 
 
-__all__ = ["force_closure", "form_closure", "equilibrium", "CertificateError", "contact_forces",
-           "closure_of_matrix",
-           "Certificate"]
+__all__ = ["force_closure", "form_closure", "equilibrium", "closure_of_matrix", "contact_forces",
+           "setup", "check_tol", "physical_direction", "CertificateError"]

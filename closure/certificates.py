@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .cones import ConeBasis
+from .tolerances import DIRECTION_TOL, RESIDUAL_TOL, SLACK_TOL
 
 
 @dataclass(frozen=True, repr=False)
@@ -59,7 +60,7 @@ class Certificate:
                 f"sigma_min={self.sigma_min:.3g})")
 
 
-def cone_slacks(values, basis: ConeBasis):
+def cone_slacks(values: np.ndarray, basis: ConeBasis) -> np.ndarray:
     """Per cone of a 1-D vector: the value for generators, v₀ − ‖v₁:‖ for each SOC block."""
     n0 = basis.n_nonneg
     if not basis.soc_sizes:
@@ -78,7 +79,7 @@ def cone_slacks(values, basis: ConeBasis):
     return np.concatenate([values[:n0], values[start] - np.sqrt(np.maximum(sq, 0.0))])
 
 
-def _normal_total(weights, basis):
+def normal_total(weights: np.ndarray, basis: ConeBasis) -> float:
     """Σ of the weights of the normal columns."""
     r = basis.block
     if r and not basis.n_nonneg:
@@ -88,14 +89,20 @@ def _normal_total(weights, basis):
     return float(weights[basis.normal].sum())
 
 
-def check_internal_force(W, basis, weights, sigma_min, rank_tol):
-    """A closed certificate for `weights`, or None with the reason it fails."""
+def check_internal_force(W: np.ndarray, basis: ConeBasis, weights: np.ndarray | None,
+                         sigma_min: float, rank_tol: float) -> tuple[Certificate | None, str]:
+    """A closed certificate for `weights`, or None with the reason it fails.
+
+    Passes when rank W = d_w (σ_min > rank_tol), the normal forces add up to a
+    positive total, and the normalised weights x keep an interior slack above
+    2‖W x‖/σ_min in every cone (the module docstring's residual argument).
+    """
     if (weights is None or weights.shape != (W.shape[1],)
             or not (math.isfinite(weights @ weights) or np.isfinite(weights).all())):
         return None, "no finite weights"
     if sigma_min <= rank_tol:
         return None, f"wrench matrix rank deficient (sigma_min={sigma_min:.3g})"
-    total = _normal_total(weights, basis)
+    total = normal_total(weights, basis)
     if not total > 0:
         return None, "normal forces do not add up to a positive total"
     x = weights / total
@@ -109,15 +116,41 @@ def check_internal_force(W, basis, weights, sigma_min, rank_tol):
     return Certificate("internal_force", x, None, residual, slack, sigma_min), ""
 
 
-def check_unresisted(W, basis, u, sigma_min, tol):
-    """A not-closed certificate for direction u, or None with the reason it fails."""
+def check_unresisted(W: np.ndarray, basis: ConeBasis, u: np.ndarray | None, sigma_min: float,
+                     tol: float) -> tuple[Certificate | None, str]:
+    """A not-closed certificate for direction u, or None with the reason it fails.
+
+    Passes when u ≠ 0 is finite and, normalised, Wᵢᵀu lies in every dual cone
+    up to ``tol``.
+    """
     if u is None or u.shape != (W.shape[0],) or not np.isfinite(u).all():
         return None, "no finite direction"
     norm = float(np.linalg.norm(u))
-    if norm <= 1e-12:
+    if norm <= DIRECTION_TOL:
         return None, "direction is zero"
     u = u / norm
     slack = float(cone_slacks(W.T @ u, basis).min(initial=np.inf))
     if slack < -tol:
         return None, f"direction violates a dual cone by {-slack:.3g}"
     return Certificate("unresisted_wrench", None, u, max(0.0, -slack), slack, sigma_min), ""
+
+
+def check_balance(W: np.ndarray, basis: ConeBasis, weights: np.ndarray, load: np.ndarray,
+                  extra: np.ndarray | None = None) -> tuple[float, float, str]:
+    """Whether weights x in the cones balance a load w: (residual, slack, reason or "").
+
+    residual = ‖W x + extra + w‖₂ (``extra``: the actuator part E τ of a
+    chain) must be at most `RESIDUAL_TOL` · (1 + ‖w‖∞), and the smallest cone
+    slack of x at least −`SLACK_TOL` · (1 + ‖w‖∞). The one equilibrium check
+    of `closure.equilibrium` and `closure.chain_equilibrium`.
+    """
+    scale = 1.0 + float(np.abs(load).max(initial=0.0))
+    r = W @ weights + load
+    if extra is not None:
+        r = r + extra
+    residual = float(np.linalg.norm(r))
+    slack = float(cone_slacks(weights, basis).min(initial=0.0))
+    if not (residual <= RESIDUAL_TOL * scale and slack >= -SLACK_TOL * scale):
+        return residual, slack, (f"forces fail the check (residual={residual:.2e}, "
+                                 f"cone slack={slack:.2e})")
+    return residual, slack, ""

@@ -24,19 +24,26 @@ torques in `chain_equilibrium`.
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
 
 import solvers
-from solvers import ConicProgram, NonNeg, Zero
 
-from .analysis import CertificateError, _check_tol, closure_of_matrix, contact_forces
-from .certificates import check_unresisted, cone_slacks
-from .cones import check_cone, cone_basis
-from .contacts import ContactSet
-from .results import EquilibriumResult
+from .analysis import check_tol, closure_of_matrix, contact_forces
+from .certificates import Certificate, check_balance, check_unresisted
+from .cones import ConeBasis, check_cone, cone_basis
+from .contacts import ContactSet, check_reference, concatenate
+from .errors import CertificateError
+from .programs import OBJECTIVES, actuator_columns, chain_equilibrium_program
+from .results import ClosureResult, EquilibriumResult
+from .shapes.distance import distance_to, within
+from .solving import backend_order
+from .tolerances import CERT_TOL, MIN_SCALE
 
 
-def _body_index(body, k, n):
+def body_indices(body, k: int, n: int) -> np.ndarray:
+    """The body index of each of k contacts on a chain of n bodies, as an int array.
+
+    ``body`` is one integer for all contacts or k integers in [0, n).
+    """
     body = np.asarray(body)
     if body.ndim == 0:
         body = np.full(k, int(body))
@@ -120,50 +127,55 @@ class Chain:
         return 3 + np.flatnonzero(self.actuated & np.isinf(self.torque_limits))
 
     def _reference(self, center, scale):
+        center, scale = check_reference(center, scale, 2)
         if center is None:
             pts = (np.array([s.centroid for s in self.bodies]) if self.bodies is not None
                    else self.joints)
-            c = pts.mean(axis=0)
-        else:
-            c = np.asarray(center, dtype=float)
-            if c.shape != (2,) or not np.isfinite(c).all():
-                raise ValueError("center must be a finite point of shape (2,)")
+            center = pts.mean(axis=0)
         if scale is None:
-            reach = [np.linalg.norm(self.joints - c, axis=1).max()]
+            reach = [np.linalg.norm(self.joints - center, axis=1).max()]
             if self.bodies is not None:
-                reach += [np.linalg.norm(s.centroid - c) + s.size for s in self.bodies]
-            rho = float(max(reach))
-            rho = rho if rho > 1e-12 else 1.0
-        else:
-            rho = float(scale)
-            if not np.isfinite(rho) or rho <= 0:
-                raise ValueError(f"scale must be a finite number > 0, got {scale!r}")
-        return c, rho
+                reach += [np.linalg.norm(s.centroid - center) + s.size for s in self.bodies]
+            scale = float(max(reach))
+            scale = scale if scale > MIN_SCALE else 1.0
+        return center, scale
 
     def _check_joints(self):
         for k, J in enumerate(self.joints):
             for b in (k, k + 1):
                 shape = self.bodies[b]
-                if _distance_to(shape, J) > 0.05 * shape.size:
+                if distance_to(shape, J) > 0.05 * shape.size:
                     raise ValueError(f"joint {k} at {J} does not lie on or between bodies {k} "
-                                     f"and {k + 1} (it is {_distance_to(shape, J):.3g} from body "
+                                     f"and {k + 1} (it is {distance_to(shape, J):.3g} from body "
                                      f"{b}, more than 5% of its size)")
 
-    def generalized_forces(self, contacts, body, cone="exact"):
+    @property
+    def closure_rows(self) -> np.ndarray:
+        """The generalized-force rows of the closure question: all but `free_rows`."""
+        return np.setdiff1d(np.arange(self.dim), self.free_rows)
+
+    def generalized_forces(self, contacts: ContactSet, body, cone="exact"
+                           ) -> tuple[np.ndarray, np.ndarray]:
         """The (n + 2, N) generalized forces of the contacts' cone generators.
 
         Planar cones are always their two exact edges n ± μt (frictionless:
         the normal); returns ``(matrix, owner)``, owner the contact of each
         column.
         """
-        G, basis = self._matrix(contacts, body, cone)
+        G, basis = self.generalized_basis(contacts, body, cone)
         return G, basis.owner
 
-    def _matrix(self, contacts, body, cone="exact"):
+    def generalized_basis(self, contacts: ContactSet, body, cone="exact"
+                          ) -> tuple[np.ndarray, ConeBasis]:
+        """The generalized forces (n + 2, N) and the `ConeBasis` of their columns.
+
+        Column j, a force f at p on body b, is (f, (p − c) × f / ρ,
+        (p − J_0) × f / ρ, …, (p − J_(b−1)) × f / ρ, 0, …, 0).
+        """
         if not isinstance(contacts, ContactSet) or contacts.dim != 2:
             raise ValueError("contacts must be a planar ContactSet")
         check_cone(cone)
-        body = _body_index(body, len(contacts), self.n_bodies)
+        body = body_indices(body, len(contacts), self.n_bodies)
         basis = cone_basis(contacts, "exact")
         p = contacts.points[basis.owner]
         f = basis.forces
@@ -195,11 +207,9 @@ class Chain:
                 keep &= np.linalg.norm(C.points - J, axis=1) > clearance * shape.size
             for other, oshape in enumerate(self.bodies):
                 if other != b:
-                    keep &= ~_inside_or_near(oshape, C.points, clearance * oshape.size)
+                    keep &= ~within(oshape, C.points, clearance * oshape.size)
             sets.append(C[np.flatnonzero(keep)])
             labels.append(np.full(int(keep.sum()), b))
-        from .contacts import concatenate
-
         allc = concatenate(sets)
         out = ContactSet(allc.points, allc.normals, allc.friction, allc.models, allc.torsion,
                          center=self.center, scale=self.scale)
@@ -214,86 +224,41 @@ def _cross(r, f):
     return r[:, 0] * f[:, 1] - r[:, 1] * f[:, 0]
 
 
-def _distance_to(shape, point):
-    """Distance from a point to a planar shape (0 inside it)."""
-    return float(_signed_gap(shape, point[None, :])[0])
-
-
-def _signed_gap(shape, points):
-    """Per point: 0 inside the shape, else its distance to the boundary.
-
-    Polygons: exact. Curved shapes: to their outline polygon. Point clouds:
-    to the nearest sample, less half the typical sample spacing (a point on
-    the sampled boundary between two samples counts as on it), and 0 when
-    the point lies behind the nearest sample's surface (inward side).
-    """
-    from matplotlib.path import Path
-
-    outline = getattr(shape, "outline", None)
-    if outline is not None:
-        poly = outline() if callable(outline) else outline
-        inside = Path(poly).contains_points(points)
-        a, b = poly, np.roll(poly, -1, axis=0)
-        ab = b - a
-        t = np.clip(np.einsum("pkd,kd->pk", points[:, None, :] - a[None], ab)
-                    / np.einsum("kd,kd->k", ab, ab), 0.0, 1.0)
-        d = np.linalg.norm(points[:, None, :] - (a[None] + t[..., None] * ab[None]), axis=2)
-        return np.where(inside, 0.0, d.min(axis=1))
-    cloud, inward = shape.points, shape.normals
-    dist = np.linalg.norm(points[:, None, :] - cloud[None], axis=2)
-    nearest = dist.argmin(axis=1)
-    d = dist[np.arange(len(points)), nearest]
-    behind = np.einsum("pd,pd->p", points - cloud[nearest], inward[nearest]) > 0
-    return np.where(behind, 0.0, np.maximum(d - 0.5 * _spacing(cloud), 0.0))
-
-
-def _spacing(cloud):
-    """Median distance from a sample to its nearest neighbour."""
-    if len(cloud) < 2:
-        return 0.0
-    d = np.linalg.norm(cloud[:, None, :] - cloud[None], axis=2)
-    np.fill_diagonal(d, np.inf)
-    return float(np.median(d.min(axis=1)))
-
-
-def _inside_or_near(shape, points, distance):
-    return _signed_gap(shape, points) <= distance
-
-
-def _reduced(chain, G):
-    keep = np.setdiff1d(np.arange(chain.dim), chain.free_rows)
-    return G[keep]
-
-
-def chain_force_closure(chain, contacts, body, cone="exact", solver=None, tol=1e-7, **options):
+def chain_force_closure(chain: Chain, contacts: ContactSet, body, cone="exact",
+                        solver: str | None = None, tol: float = 1e-7,
+                        **options) -> ClosureResult:
     """Force closure of a chain over R^(n+2) (passive joints: the joint-torque rows
     are equality constraints of the margin program).
 
     Unbounded actuated joints drop their row; bounded ones count as passive
-    (they cannot change closure, see the module docstring). Same program,
-    certificates and result as `force_closure`, with the generalized force
-    matrix as W; ``wrench_dim`` is the number of rows kept.
+    (they cannot change closure, see the module docstring). Same program
+    (`closure.programs.chain_margin_program`), certificates and result as
+    `force_closure`, with the generalized force matrix as W; ``wrench_dim``
+    is the number of rows kept.
     """
     if not isinstance(chain, Chain):
         raise ValueError(f"chain must be a Chain, got {type(chain).__name__}")
-    tol = _check_tol(tol)
+    tol = check_tol(tol)
     if solver is not None:
         solvers.get_backend(solver)
-    G, basis = chain._matrix(contacts, body, cone)
-    return closure_of_matrix(contacts, basis, _reduced(chain, G), chain.center, chain.scale,
+    G, basis = chain.generalized_basis(contacts, body, cone)
+    return closure_of_matrix(contacts, basis, G[chain.closure_rows], chain.center, chain.scale,
                              "exact", solver, tol, options)
 
 
-def chain_equilibrium(chain, contacts, body, load, objective="feasible", solver=None,
-                      **options):
+def chain_equilibrium(chain: Chain, contacts: ContactSet, body, load,
+                      objective: str = "feasible", solver: str | None = None,
+                      **options) -> EquilibriumResult:
     """Contact forces (and actuated joint torques) that balance a generalized load.
 
     Solves Σ G λ + E τ + g = 0 with λ ≥ 0 in the cones, τ_k free within
-    |τ_k| ≤ T_k on actuated joints and 0 on passive ones. `load` is the
+    |τ_k| ≤ T_k on actuated joints and 0 on passive ones
+    (`closure.programs.chain_equilibrium_program`). `load` is the
     generalized load g in physical units: (f_x, f_y, base torque about the
     chain's center, then joint torques), e.g. gravity on each body. Objectives
     as in `equilibrium`: "feasible", "max_normal" (minimise the largest normal
-    force) or "sum_squares" (Σ‖fᵢ‖²).
+    force) or "sum_squares" (Σ‖fᵢ‖²). A backend whose answer fails the check
+    hands over to the next of `closure.solving.backend_order`.
 
     Returns
     -------
@@ -307,10 +272,10 @@ def chain_equilibrium(chain, contacts, body, load, objective="feasible", solver=
     """
     if not isinstance(chain, Chain):
         raise ValueError(f"chain must be a Chain, got {type(chain).__name__}")
-    if objective not in ("feasible", "max_normal", "sum_squares"):
+    if objective not in OBJECTIVES:
         raise ValueError(f"objective must be 'feasible', 'max_normal' or 'sum_squares', "
                          f"got {objective!r}")
-    G, basis = chain._matrix(contacts, body)
+    G, basis = chain.generalized_basis(contacts, body)
     d, N = G.shape
     g = np.asarray(load, dtype=float)
     if g.shape != (d,) or not np.isfinite(g).all():
@@ -318,64 +283,53 @@ def chain_equilibrium(chain, contacts, body, load, objective="feasible", solver=
     g_scaled = g.copy()
     g_scaled[2:] /= chain.scale
     act = np.flatnonzero(chain.actuated)
-    E = sp.csc_matrix((np.ones(act.size), (3 + act, np.arange(act.size))), shape=(d, act.size))
-    k = len(contacts)
-    nt = act.size
     limits = chain.torque_limits[act] / chain.scale
-    bounded = np.flatnonzero(np.isfinite(limits))
-    extra = 1 if objective == "max_normal" else 0
-    n_var = N + nt + extra
-    rows = [sp.hstack([sp.csc_matrix(G), E, sp.csc_matrix((d, extra))], format="csc"),
-            sp.hstack([-sp.identity(N), sp.csc_matrix((N, nt + extra))], format="csc")]
-    rhs = [-g_scaled, np.zeros(N)]
-    if bounded.size:
-        sel = sp.csc_matrix((np.ones(bounded.size), (np.arange(bounded.size), N + bounded)),
-                            shape=(bounded.size, n_var))
-        rows += [sel, -sel]
-        rhs += [limits[bounded], limits[bounded]]
-    q = np.zeros(n_var)
-    P = None
-    if objective == "max_normal":
-        T = sp.csc_matrix((np.ones(N), (basis.owner, np.arange(N))), shape=(k, N))
-        rows.append(sp.hstack([T, sp.csc_matrix((k, nt)), -np.ones((k, 1))], format="csc"))
-        rhs.append(np.zeros(k))
-        q[-1] = 1.0
-    elif objective == "sum_squares":
-        F = sp.csc_matrix((basis.forces.ravel(), ((basis.owner[:, None] * 2 + np.arange(2)).ravel(),
-                                                  np.repeat(np.arange(N), 2))), shape=(2 * k, N))
-        P = sp.block_diag([2.0 * (F.T @ F), sp.csc_matrix((nt, nt))], format="csc")
-    A = sp.vstack(rows, format="csc")
-    b = np.concatenate(rhs)
-    program = ConicProgram(q, A, b, [Zero(d), NonNeg(A.shape[0] - d)], P=P)
-    sol = solvers.solve(program, solver, **options)
+    program = chain_equilibrium_program(G, basis, g_scaled, chain.actuated, limits, objective,
+                                        len(contacts))
+    E = actuator_columns(d, chain.actuated)
+    reasons = []
+    uncertified = None
+    for name in backend_order(program.kind, solver):
+        sol = solvers.solve(program, name, **options)
+        result, why = _interpret_chain_equilibrium(chain, contacts, basis, G, E, g_scaled, sol,
+                                                   objective, act, limits)
+        if result is not None and (result.feasible or result.certificate is not None):
+            return result
+        uncertified = uncertified or result
+        reasons.append(f"{name}: {why or 'infeasible without a checkable certificate'}")
+    if uncertified is not None:
+        return uncertified
+    raise CertificateError("no backend gave a checkable chain equilibrium answer: "
+                           + "; ".join(reasons))
+
+
+def _interpret_chain_equilibrium(chain, contacts, basis, G, E, g, sol, objective, act, limits):
+    d, N = G.shape
     conventions = ("exact", chain.center, chain.scale, sol.backend)
     if sol.ok and sol.x is not None:
         x = sol.x[:N]
-        tau = sol.x[N:N + nt]
-        residual = float(np.linalg.norm(G @ x + E @ tau + g_scaled))
-        slack = float(cone_slacks(x, basis).min(initial=0.0))
-        scale = 1.0 + float(np.abs(g_scaled).max())
-        if residual > 1e-6 * scale or slack < -1e-7 * scale:
-            raise CertificateError(f"{sol.backend}: chain equilibrium forces fail the check "
-                                   f"(residual={residual:.2e}, slack={slack:.2e})")
+        tau = sol.x[N:N + act.size]
+        residual, _, why = check_balance(G, basis, x, g, E @ tau)
+        if why:
+            return None, why
         forces, torsion = contact_forces(contacts, basis, x)
         normal = np.einsum("ij,ij->i", forces, contacts.normals)
         return EquilibriumResult(True, forces, torsion, float(normal.max(initial=0.0)), objective,
-                                 residual, None, sol, *conventions)
-    if sol.status.is_infeasible and sol.y is not None:
-        cert, why = check_unresisted(G, basis, sol.y[:d].copy(), 0.0, 1e-6)
-        if cert is not None and not _blocks_load(cert.wrench, g_scaled, act, limits):
-            cert = None
+                                 residual, None, sol, *conventions), ""
+    if sol.status.is_infeasible:
+        cert = None
+        if sol.y is not None:
+            cert, _ = check_unresisted(G, basis, sol.y[:d].copy(), 0.0, CERT_TOL)
+            if cert is not None and not _blocks_load(cert.wrench, g, act, limits):
+                cert = None
         if cert is not None:
             u_phys = cert.wrench.copy()
             u_phys[2:] /= chain.scale
             u_phys /= np.linalg.norm(u_phys)
-            from .certificates import Certificate
-
             cert = Certificate(cert.kind, None, u_phys, cert.residual, cert.slack, 0.0)
         return EquilibriumResult(False, None, None, float("nan"), objective, float("nan"), cert,
-                                 sol, *conventions)
-    raise CertificateError(f"{sol.backend}: chain equilibrium solve ended with {sol.status}")
+                                 sol, *conventions), ""
+    return None, f"solve ended with {sol.status}"
 
 
 def _blocks_load(u, g, act, limits):
@@ -389,19 +343,21 @@ def _blocks_load(u, g, act, limits):
     return float(u @ g) - float(np.abs(u_act[~free]) @ limits[~free]) > 1e-9
 
 
-class _ChainSystem:
-    """A chain's candidates as `closure.synthesis` sees them."""
+class ChainCandidates:
+    """A chain's candidates as `closure.synthesis` sees them (see `BodyCandidates`)."""
 
     def __init__(self, chain, candidates, body, solver):
         self.chain, self.candidates, self.solver = chain, candidates, solver
-        self.body = _body_index(body, len(candidates), chain.n_bodies)
+        self.body = body_indices(body, len(candidates), chain.n_bodies)
         self.cone = "exact"
 
-    def lp(self):
-        G, basis = self.chain._matrix(self.candidates, self.body)
-        return basis, _reduced(self.chain, G)
+    def lp(self) -> tuple[ConeBasis, np.ndarray]:
+        """The candidates' cone basis and generalized forces on the closure rows."""
+        G, basis = self.chain.generalized_basis(self.candidates, self.body)
+        return basis, G[self.chain.closure_rows]
 
-    def closure(self, indices, tol):
+    def closure(self, indices, tol: float) -> ClosureResult:
+        """`chain_force_closure` of the candidates at ``indices`` (None: all)."""
         if indices is None:
             return chain_force_closure(self.chain, self.candidates, self.body, solver=self.solver,
                                        tol=tol)
@@ -409,14 +365,17 @@ class _ChainSystem:
         return chain_force_closure(self.chain, self.candidates[idx], self.body[idx],
                                    solver=self.solver, tol=tol)
 
-    def finger_bound(self, d_w):
-        from .synthesis import _finger_lower_bound
+    def finger_bound(self, d_w: int) -> int:
+        """The finger lower bound of `closure.synthesis.finger_lower_bound`."""
+        from .synthesis import finger_lower_bound
 
-        return _finger_lower_bound(self.candidates, d_w)
+        return finger_lower_bound(self.candidates, d_w)
 
 
-def chain_synthesize(chain, candidates, body, method="greedy", margin=1e-2, max_fingers=None,
-                     solver=None, time_limit=None, tol=1e-7):
+def chain_synthesize(chain: Chain, candidates: ContactSet, body, method: str = "greedy",
+                     margin: float = 1e-2, max_fingers: int | None = None,
+                     solver: str | None = None, time_limit: float | None = None,
+                     tol: float = 1e-7):
     """`synthesize` for a chain: the fewest contacts that close it (n + 3 frictionless).
 
     Returns a `closure.synthesis.Synthesis`; the chosen contacts' bodies are
@@ -428,8 +387,9 @@ def chain_synthesize(chain, candidates, body, method="greedy", margin=1e-2, max_
         raise ValueError(f"chain must be a Chain, got {type(chain).__name__}")
     margin, time_limit = check_synthesis_arguments(candidates, method, margin, max_fingers,
                                                    time_limit, solver)
-    return run_synthesis(_ChainSystem(chain, candidates, body, solver), method, margin,
+    return run_synthesis(ChainCandidates(chain, candidates, body, solver), method, margin,
                          max_fingers, time_limit, tol)
 
 
-__all__ = ["Chain", "chain_force_closure", "chain_equilibrium", "chain_synthesize"]
+__all__ = ["Chain", "ChainCandidates", "chain_force_closure", "chain_equilibrium",
+           "chain_synthesize", "body_indices"]

@@ -138,7 +138,7 @@ def cone_basis(contacts: ContactSet, cone="exact") -> ConeBasis:
     """The generator columns of all contacts' cones (see the module docstring)."""
     cone = check_cone(cone)
     k, d = len(contacts), contacts.dim
-    n, mu, gamma, model = contacts.normals, contacts.friction, contacts.torsion, contacts.model
+    n, mu, gamma, model = contacts.normals, contacts.friction, contacts.torsion, contacts.model_codes
     if contacts.all_hard:
         return _hard_basis(n, mu, contacts.tangent_frame(), k, cone)
     frictional = ((model != FRICTIONLESS) & (mu > 0)) | ((model == SOFT) & (gamma > 0))

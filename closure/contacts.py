@@ -11,6 +11,8 @@ coefficient γ_i (soft fingers, a length: |τ_n| ≤ γ c) and a model:
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 FRICTIONLESS, HARD, SOFT = 0, 1, 2
@@ -34,22 +36,36 @@ def _float_array(value, name):
         raise ValueError(f"{name} must be a (k, 2) or (k, 3) array of numbers") from None
 
 
-def _reference_hint(center, scale, dim):
+def check_reference(center, scale, dim: int):
+    """The validated torque reference point c and scale ρ, each None when not given.
+
+    ``center`` must be a finite point of shape (dim,) (returned as a read-only
+    float array), ``scale`` a finite number > 0 (returned as a float). The one
+    check of (c, ρ) for contact sets, wrenches, metrics, chains and the
+    compiled kernel; docs/conventions.md, "Wrenches".
+    """
     if center is not None:
         try:
-            center = np.array(center, dtype=float)
+            c = np.array(center, dtype=float)
         except (TypeError, ValueError):
-            center = np.full(dim + 1, np.nan)
-        if center.shape != (dim,) or not np.isfinite(center).all():
-            raise ValueError(f"center must be a finite point of shape ({dim},)")
-        center.flags.writeable = False
+            c = np.full(dim + 1, np.nan)
+        if c.shape != (dim,) or not np.isfinite(c).all():
+            raise ValueError(f"center must be a finite point of shape ({dim},), "
+                             f"got {center!r}" if c.ndim == 0 else
+                             f"center must be a finite point of shape ({dim},), "
+                             f"got shape {np.shape(center)}")
+        c.flags.writeable = False
+        center = c
     if scale is not None:
+        if isinstance(scale, (bool, np.bool_, str, bytes)):
+            raise ValueError(f"scale must be a finite number > 0, got {scale!r}")
         try:
-            scale = float(scale)
+            rho = float(scale)
         except (TypeError, ValueError):
-            scale = float("nan")
-        if not np.isfinite(scale) or scale <= 0:
-            raise ValueError("scale must be a finite number > 0")
+            rho = float("nan")
+        if not np.isfinite(rho) or rho <= 0:
+            raise ValueError(f"scale must be a finite number > 0, got {scale!r}")
+        scale = rho
     return center, scale
 
 
@@ -121,7 +137,7 @@ class ContactSet:
         The object's torque reference point and scale, used by default by
         every wrench computation on these contacts (shapes set their centroid
         and size here); None: the mean of the points and their largest
-        distance from it (DESIGN.md).
+        distance from it (docs/conventions.md, "Wrenches").
 
     Attributes
     ----------
@@ -130,7 +146,7 @@ class ContactSet:
         the analyses take a faster path for it).
     """
 
-    __slots__ = ("points", "normals", "friction", "torsion", "model", "center", "scale",
+    __slots__ = ("points", "normals", "friction", "torsion", "model_codes", "center", "scale",
                  "all_hard")
 
     def __init__(self, points, normals, friction=0.0, model="auto", torsion=0.0, center=None,
@@ -159,17 +175,17 @@ class ContactSet:
         self.normals = normals / lengths[:, None]
         self.friction = friction
         self.torsion = torsion
-        self.model = _models(model, friction, torsion, k, dim)
-        for arr in (self.points, self.normals, self.friction, self.torsion, self.model):
+        self.model_codes = _models(model, friction, torsion, k, dim)
+        for arr in (self.points, self.normals, self.friction, self.torsion, self.model_codes):
             arr.flags.writeable = False
-        self.center, self.scale = _reference_hint(center, scale, dim)
-        self.all_hard = _all_hard(self.model, friction, dim)
+        self.center, self.scale = check_reference(center, scale, dim)
+        self.all_hard = _all_hard(self.model_codes, friction, dim)
 
     @classmethod
     def _from_arrays(cls, points, normals, friction, torsion, model, center=None, scale=None):
         self = cls.__new__(cls)
         self.points, self.normals, self.friction = points, normals, friction
-        self.torsion, self.model = torsion, model
+        self.torsion, self.model_codes = torsion, model
         self.center, self.scale = center, scale
         for arr in (points, normals, friction, torsion, model):
             arr.flags.writeable = False
@@ -177,7 +193,7 @@ class ContactSet:
         return self
 
     def __reduce__(self):
-        return (_rebuild, (self.points, self.normals, self.friction, self.torsion, self.model,
+        return (_rebuild, (self.points, self.normals, self.friction, self.torsion, self.model_codes,
                            self.center, self.scale))
 
     @property
@@ -191,9 +207,17 @@ class ContactSet:
         return 3 if self.dim == 2 else 6
 
     @property
-    def models(self):
-        """The model name of each contact."""
-        return np.array([MODEL_NAMES[c] for c in self.model])
+    def models(self) -> np.ndarray:
+        """The model name of each contact ("frictionless", "hard" or "soft")."""
+        return np.array([MODEL_NAMES[c] for c in self.model_codes])
+
+    @property
+    def model(self) -> np.ndarray:
+        """Deprecated: the model codes, now `model_codes` (names: `models`)."""
+        warnings.warn("ContactSet.model is deprecated: use model_codes (int8 codes "
+                      "FRICTIONLESS, HARD, SOFT) or models (names)", DeprecationWarning,
+                      stacklevel=2)
+        return self.model_codes
 
     def __len__(self):
         return self.points.shape[0]
@@ -203,7 +227,7 @@ class ContactSet:
             index = [index]
         idx = np.arange(len(self))[index]
         return ContactSet._from_arrays(self.points[idx], self.normals[idx], self.friction[idx],
-                                       self.torsion[idx], self.model[idx], self.center, self.scale)
+                                       self.torsion[idx], self.model_codes[idx], self.center, self.scale)
 
     def __add__(self, other):
         if not isinstance(other, ContactSet):
@@ -229,7 +253,7 @@ class ContactSet:
         t = np.zeros(self.dim) if translation is None else np.asarray(translation, dtype=float)
         center = None if self.center is None else R @ self.center + t
         return ContactSet._from_arrays(self.points @ R.T + t, self.normals @ R.T, self.friction,
-                                       self.torsion, self.model, center, self.scale)
+                                       self.torsion, self.model_codes, center, self.scale)
 
     def tangent_frame(self):
         """Unit tangents: (k, 2) t = n rotated by +90° in the plane; (k, 2, 3) (u, v) in space.
@@ -254,8 +278,8 @@ class ContactSet:
         return frame
 
     def __repr__(self):
-        kinds = ", ".join(f"{(self.model == c).sum()} {MODEL_NAMES[c]}" for c in range(3)
-                          if (self.model == c).any())
+        kinds = ", ".join(f"{(self.model_codes == c).sum()} {MODEL_NAMES[c]}" for c in range(3)
+                          if (self.model_codes == c).any())
         return f"ContactSet({len(self)} contacts in {self.dim}D: {kinds or 'none'})"
 
 
@@ -282,6 +306,6 @@ def concatenate(sets):
         for s in sets)
     return ContactSet._from_arrays(
         *(np.concatenate([getattr(s, a) for s in sets]) for a in
-          ("points", "normals", "friction", "torsion", "model")),
+          ("points", "normals", "friction", "torsion", "model_codes")),
         first.center if same else None, first.scale if same else None,
     )

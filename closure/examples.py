@@ -6,6 +6,8 @@ and why.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from .contacts import ContactSet
@@ -100,11 +102,18 @@ def box_two(model="soft", friction=0.5, torsion=0.1):
                       torsion=torsion if model == "soft" else 0.0)
 
 
-def disc(count=6, radius=1.0):
+def disc_normals(count: int = 6, radius: float = 1.0) -> ContactSet:
     """`count` frictionless normal contacts on a disc: never closed (no torque)."""
     angles = 2.0 * np.pi * np.arange(count) / count
     points = radius * np.stack([np.cos(angles), np.sin(angles)], axis=1)
     return ContactSet(points, -points)
+
+
+def disc(count: int = 6, radius: float = 1.0) -> ContactSet:
+    """Deprecated name of `disc_normals` (a ContactSet; the shape is `closure.shapes.disc`)."""
+    warnings.warn("closure.examples.disc is deprecated: use closure.examples.disc_normals "
+                  "(closure.shapes.disc is the disc shape)", DeprecationWarning, stacklevel=2)
+    return disc_normals(count, radius)
 
 
 def catalog():
@@ -115,7 +124,7 @@ def catalog():
         ("rectangle, 4 frictionless", rectangle_four(True), "exact"),
         ("rectangle, 4 misplaced", rectangle_four(False), "exact"),
         ("triangle, 3 frictionless", triangle_three(), "exact"),
-        ("disc, 6 frictionless", disc(6), "exact"),
+        ("disc, 6 frictionless", disc_normals(6), "exact"),
         ("cube, 7 frictionless", cube_seven(), "exact"),
         ("cube, 6 frictionless", cube_six(), "exact"),
         ("sphere, 3 hard mu=0.5 (SOCP)", sphere_three(0.5), "exact"),

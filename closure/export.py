@@ -12,30 +12,34 @@ import numpy as np
 
 from solvers import ConicProgram
 
-from .analysis import _setup
-from .chains import Chain, _ChainSystem, _reduced
+from .analysis import setup
+from .chains import Chain, ChainCandidates
 from .cones import check_cone
-from .programs import equilibrium_program, margin_program
-from .synthesis import _BodySystem, check_synthesis_arguments, milp_program
+from .contacts import ContactSet
+from .programs import chain_margin_program, equilibrium_program, margin_program
+from .synthesis import BodyCandidates, candidates_milp, check_synthesis_arguments
 
 
-def force_closure_program(contacts, cone="exact", center=None, scale=None) -> ConicProgram:
+def force_closure_program(contacts: ContactSet, cone="exact", center=None,
+                          scale=None) -> ConicProgram:
     """The margin program of `closure.force_closure` (and of `exists_closure`).
 
     maximise s subject to W x = 0, Σ normal forces = 1, x − s·e ∈ K, as
     min −s over (x, s); the grasp is closed ⇔ s* > tol (and rank W = d_w).
     """
-    _, basis, W, _, _ = _setup(contacts, cone, center, scale)
-    return margin_program(W, basis)
+    _, g = setup(contacts, cone, center, scale)
+    return margin_program(g.W, g.basis)
 
 
-def equilibrium_program_for(contacts, wrench, cone="exact", objective="feasible", center=None,
+def equilibrium_program_for(contacts: ContactSet, wrench, cone="exact",
+                            objective: str = "feasible", center=None,
                             scale=None) -> ConicProgram:
     """The program of `closure.equilibrium`: W x + w = 0, x ∈ K, with its objective.
 
     The torque rows of `wrench` (physical units) are divided by ρ as there.
     """
-    _, basis, W, _, rho = _setup(contacts, cone, center, scale)
+    _, g = setup(contacts, cone, center, scale)
+    basis, W, rho = g.basis, g.W, g.scale
     d_w = W.shape[0]
     w = np.asarray(wrench, dtype=float)
     if w.shape != (d_w,) or not np.isfinite(w).all():
@@ -45,21 +49,29 @@ def equilibrium_program_for(contacts, wrench, cone="exact", objective="feasible"
     return equilibrium_program(W, basis, w, objective, len(contacts))
 
 
-def synthesis_program(candidates, cone="exact", margin=1e-2, max_fingers=None) -> ConicProgram:
+def synthesis_program(candidates: ContactSet, cone="exact", margin: float = 1e-2,
+                      max_fingers: int | None = None) -> ConicProgram:
     """The MILP of `synthesize(method="milp")`: its optimum is the fewest fingers."""
     margin, _ = check_synthesis_arguments(candidates, "milp", margin, max_fingers, None, None)
-    return milp_program(_BodySystem(candidates, check_cone(cone), None), margin, max_fingers)[0]
+    return candidates_milp(BodyCandidates(candidates, check_cone(cone), None), margin,
+                           max_fingers)[0]
 
 
-def chain_closure_program(chain, contacts, body) -> ConicProgram:
+def chain_closure_program(chain: Chain, contacts: ContactSet, body) -> ConicProgram:
     """The margin program of `chain_force_closure`, over the generalized forces."""
     if not isinstance(chain, Chain):
         raise ValueError(f"chain must be a Chain, got {type(chain).__name__}")
-    G, basis = chain._matrix(contacts, body)
-    return margin_program(_reduced(chain, G), basis)
+    G, basis = chain.generalized_basis(contacts, body)
+    return chain_margin_program(G, basis, chain.free_rows)
 
 
-def chain_synthesis_program(chain, candidates, body, margin=1e-2, max_fingers=None):
+def chain_synthesis_program(chain: Chain, candidates: ContactSet, body, margin: float = 1e-2,
+                            max_fingers: int | None = None) -> ConicProgram:
     """The MILP of `chain_synthesize(method="milp")`."""
     margin, _ = check_synthesis_arguments(candidates, "milp", margin, max_fingers, None, None)
-    return milp_program(_ChainSystem(chain, candidates, body, None), margin, max_fingers)[0]
+    return candidates_milp(ChainCandidates(chain, candidates, body, None), margin,
+                           max_fingers)[0]
+
+
+__all__ = ["force_closure_program", "equilibrium_program_for", "synthesis_program",
+           "chain_closure_program", "chain_synthesis_program"]

@@ -1,20 +1,21 @@
 """Compiled per-grasp arithmetic for spatial grasps of hard contacts.
 
 `hard_grasp` computes, in one numba-compiled call, what `reference`,
-`ContactSet.tangent_frame`, `cone_basis`, `basis_wrenches`,
-`programs.margin_values` and the Gram screen of `analysis._rank` compute
-with numpy for a grasp whose contacts are all hard with μ > 0 in space:
+`ContactSet.tangent_frame`, `cone_basis`, `basis_wrenches` and the Gram
+screen of `analysis.wrench_rank` compute with numpy for a grasp whose
+contacts are all hard with μ > 0 in space:
 
 - c = mean of the points, ρ = max ‖pᵢ − c‖ (1 below 1e-12), unless given;
 - the frame (u, v, n) of Duff et al. (JCGT 2017), with s = sign(n_z),
   a = −1/(s + n_z): u = e_x + s n_x w, v = s e_y + n_y w, w = (a n_x, a n_y, −1);
 - the cone columns (n, μu, μv) (exact) or n + μ(cos θⱼ u + sin θⱼ v),
   θⱼ = 2πj/m (m edges);
-- W's columns (f, ((p − c)/ρ) × f), the margin program's nonzeros, and the
-  eigenvalues of W Wᵀ.
+- W's columns (f, ((p − c)/ρ) × f) and the extreme eigenvalues of W Wᵀ.
 
-The numpy functions stay the reference: tests compare the two on random
-grasps and against DESIGN.md's formulas rebuilt by hand. (The numpy
+Both paths return a `GraspArrays`; the choice between them is made in one
+place, `closure.wrenches.grasp_arrays`. The numpy functions stay the
+reference: tests compare the two on random grasps and against the formulas
+of docs/conventions.md rebuilt by hand. (The numpy
 certificate check of `closure.certificates` runs on every answer, but on
 this W: it proves the answer for the W computed, so W itself is guarded by
 those tests.) Without numba, with a numba that fails to import, or with
@@ -32,6 +33,11 @@ import threading
 import warnings
 
 import numpy as np
+
+from .cones import hard_basis_of
+from .contacts import ContactSet, check_reference
+from .errors import ClosureError
+from .grasp_arrays import GraspArrays
 
 #: numba is imported on the first compiled call, not with `closure`
 _HAVE_NUMBA = importlib.util.find_spec("numba") is not None
@@ -123,18 +129,9 @@ def _hard_grasp(points, normals, mu, m, center, scale):
             W[3, col] = ry * fz - rz * fy
             W[4, col] = rz * fx - rx * fz
             W[5, col] = rx * fy - ry * fx
-    n_normal = k if m == 0 else n_cols
-    data = np.empty(n_cols * 8 + n_normal)
-    for col in range(n_cols):
-        at = col * 8
-        for j in range(6):
-            data[at + j] = W[j, col]
-        data[at + 6] = 1.0 if (m != 0 or col % 3 == 0) else 0.0
-        data[at + 7] = -1.0
-    data[n_cols * 8:] = 1.0
     gram = W @ W.T
     lam = np.linalg.eigvalsh(gram)
-    return c, rho, forces, W, data, lam[0], lam[5]
+    return c, rho, forces, W, lam[0], lam[5]
 
 
 _NO_CENTER = np.zeros(0)
@@ -142,8 +139,8 @@ _NO_CENTER.flags.writeable = False
 _compiled = None
 
 
-def hard_grasp(points, normals, mu, m, center=None, scale=None):
-    """Reference, cone columns, wrench matrix, margin nonzeros and Gram eigenvalues.
+def hard_grasp(points, normals, mu, m: int, center=None, scale=None) -> GraspArrays:
+    """Reference, cone basis, wrench matrix and Gram eigenvalues of hard spatial contacts.
 
     Parameters
     ----------
@@ -160,15 +157,17 @@ def hard_grasp(points, normals, mu, m, center=None, scale=None):
 
     Returns
     -------
-    c : (3,) array
-    rho : float
-    forces : (k·r, 3) array
-        Cone columns, r = 3 (exact) or m, contact i's from i·r.
-    W : (6, k·r) array
-    data : array
-        The CSC nonzeros of the margin program's A (`programs.margin_values`).
-    lam_min, lam_max : float
-        Smallest and largest eigenvalue of W Wᵀ.
+    GraspArrays
+        ``basis.forces`` are the cone columns, r = 3 (exact: n, μu, μv) or m
+        (edges) per contact, contact i's from i·r; ``gram`` the smallest and
+        largest eigenvalue of W Wᵀ.
+
+    Raises
+    ------
+    ValueError
+        Bad shapes, non-finite or non-real arrays, a bad m, center or scale.
+    ClosureError
+        When the compiled path is not available (numba missing or broken).
     """
     k = np.shape(points)[0] if np.ndim(points) == 2 else -1
     if k < 1 or np.shape(points) != (k, 3):
@@ -181,21 +180,21 @@ def hard_grasp(points, normals, mu, m, center=None, scale=None):
             or not (m == 0 or m >= 3)):
         raise ValueError(f"m must be 0 (exact cones) or an int number of edges >= 3, got {m!r}")
     arrays = [_real(a, name) for a, name in ((points, "points"), (normals, "normals"), (mu, "mu"))]
-    if center is None:
-        center = _NO_CENTER
-    else:
+    if center is not None:
         center = _real(center, "center")
-        if center.shape != (3,):
-            raise ValueError(f"center must be a point of shape (3,), got {center.shape}")
-    if scale is None:
-        scale = 0.0
-    elif (isinstance(scale, (bool, np.bool_)) or not isinstance(scale, (int, float, np.number))
-          or not math.isfinite(scale) or not scale > 0):
-        raise ValueError(f"scale must be a finite number > 0, got {scale!r}")
+    center, scale = check_reference(center, scale, 3)
     kernel = _compiled or _compile()
     if kernel is None:
-        raise RuntimeError("the compiled path is not available (numba missing or broken)")
-    return kernel(*arrays, int(m), center, float(scale))
+        raise ClosureError("the compiled path is not available (numba missing or broken)")
+    raw = kernel(*arrays, int(m), _NO_CENTER if center is None else center,
+                 0.0 if scale is None else scale)
+    return _arrays_of(raw, k, "exact" if m == 0 else int(m))
+
+
+def _arrays_of(raw, k, cone):
+    """The kernel's raw tuple (c, ρ, columns, W, λ_min, λ_max) as `GraspArrays`."""
+    c, rho, columns, W, low, high = raw
+    return GraspArrays(c, rho, hard_basis_of(columns, k, cone), W, (low, high))
 
 
 def _real(value, name):
@@ -209,25 +208,28 @@ def _real(value, name):
     return arr
 
 
-def hard_grasp_of(contacts, m, center=None, scale=None):
+def hard_grasp_of(contacts: ContactSet, cone, center=None, scale=None) -> GraspArrays | None:
     """`hard_grasp` of a `ContactSet` with ``contacts.all_hard``, or None without numba.
 
-    The contact set's arrays are C-contiguous float64 by construction (others
-    are converted) and `center`, `scale` come validated by
+    ``cone`` is "exact" or an int m ≥ 3, as `closure.cones.check_cone` returns
+    it. The contact set's arrays are C-contiguous float64 by construction
+    (others are converted) and `center`, `scale` come validated by
     `wrenches.reference`, so nothing is checked here. None, with the
     compiled path switched off, when numba cannot import or compile.
     """
     kernel = _compiled or _compile()
     if kernel is None:
         return None
+    m = 0 if cone == "exact" else cone
     arrays = (contacts.points, contacts.normals, contacts.friction)
     center = _NO_CENTER if center is None else center
     scale = 0.0 if scale is None else scale
     try:
-        return kernel(*arrays, m, center, scale)
+        raw = kernel(*arrays, m, center, scale)
     except TypeError:  # arrays of a ContactSet built around the constructor: make them fit
-        return kernel(*(np.ascontiguousarray(a, dtype=float) for a in arrays), m,
-                      np.ascontiguousarray(center, dtype=float), scale)
+        raw = kernel(*(np.ascontiguousarray(a, dtype=float) for a in arrays), m,
+                     np.ascontiguousarray(center, dtype=float), scale)
+    return _arrays_of(raw, len(contacts), cone)
 
 
 def warm():

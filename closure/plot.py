@@ -109,7 +109,7 @@ def _draw_fingers(ax, fingers, L, PolygonPatch, color="tab:red"):
     (`color`: one colour or one per finger)."""
     p, n = fingers.points, fingers.normals
     t = fingers.tangent_frame()
-    mu = np.where(fingers.model == HARD, fingers.friction, 0.0)[:, None]
+    mu = np.where(fingers.model_codes == HARD, fingers.friction, 0.0)[:, None]
     for k in np.flatnonzero(mu[:, 0] > 0):
         wedge = np.array([p[k], p[k] - L * (n[k] + mu[k] * t[k]), p[k] - L * (n[k] - mu[k] * t[k])])
         ax.add_patch(PolygonPatch(wedge, closed=True, facecolor="tab:orange", alpha=0.35,
@@ -150,7 +150,7 @@ def plot_chain(chain, candidates=None, body=None, fingers=None, finger_body=None
     -------
     matplotlib.figure.Figure
     """
-    from .chains import Chain, _body_index
+    from .chains import Chain, body_indices
 
     Figure, FigureCanvasAgg, PolygonPatch = _matplotlib()
     from matplotlib.colors import to_rgba
@@ -165,7 +165,7 @@ def plot_chain(chain, candidates=None, body=None, fingers=None, finger_body=None
     def colours(contacts, owner):  # grey when the bodies are not given
         if owner is None:
             return ["0.5"] * len(contacts)
-        return [color[b] for b in _body_index(owner, len(contacts), n)]
+        return [color[b] for b in body_indices(owner, len(contacts), n)]
 
     cand_colour = None if candidates is None else colours(candidates, body)
     finger_colour = None if fingers is None else colours(fingers, finger_body)

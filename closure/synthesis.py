@@ -6,27 +6,30 @@
 - `synthesize`: a closing subset of the candidates,
   ``greedy`` (GRASP: delete redundant fingers while one exists), ``sparse``
   (reweighted group-L1, Candès, Wakin and Boyd 2008, then pruning) or
-  ``milp`` (the exact minimum of DESIGN.md). Every answer is re-checked with
+  ``milp`` (the exact minimum; docs/conventions.md, "Existence and
+  synthesis"). Every answer is re-checked with
   `force_closure` before it is returned.
 
 The reduction LPs, the sparse LP and the MILP use polyhedral cones (the
 planar cone is exact; in space, inscribed m-edge cones, so a subset closed
-for them is closed for the exact cones too).
+for them is closed for the exact cones too); their formulas are in
+`closure.programs.synthesis`.
 """
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 
 import solvers
-from solvers import ConicProgram, NonNeg, Zero
 
 from .analysis import force_closure
-from .cones import check_cone, cone_basis
-from .contacts import ContactSet
+from .cones import ConeBasis, check_cone, cone_basis
+from .contacts import FRICTIONLESS, SOFT, ContactSet
+from .errors import SynthesisError
+from .programs import milp_program, simplex_vertices, sparse_program, support_program
 from .results import ClosureResult
 from .wrenches import basis_wrenches, reference
 
@@ -84,9 +87,13 @@ class Synthesis:
         max_fingers, margin or time limit), of all the candidates, whose
         certificate then tells whether any grasp exists at all.
     method : str
-    iterations : int
-        LPs solved (greedy), reweighting rounds (sparse), branch-and-bound
-        nodes (milp, where the backend reports them).
+    solves : int
+        Programs solved: the support LPs and closure tests of greedy, the
+        reweighted LPs and closure tests of sparse, the one MILP of milp.
+    rounds : int
+        Reweighting rounds of sparse (0 for the other methods).
+    nodes : int or None
+        Branch-and-bound nodes of milp, where the backend reports them.
     optimal : bool
         True only for ``milp`` when the solver proved the minimum.
     """
@@ -95,20 +102,33 @@ class Synthesis:
     contacts: ContactSet
     result: ClosureResult
     method: str
-    iterations: int
+    solves: int
+    rounds: int
+    nodes: int | None
     optimal: bool
 
     @property
-    def found(self):
+    def found(self) -> bool:
         """True when fingers were chosen and they close the object."""
         return bool(self.indices.size) and bool(self.result.closed)
+
+    @property
+    def iterations(self) -> int:
+        """Deprecated: `solves` (greedy), `rounds` (sparse) or `nodes` (milp)."""
+        warnings.warn("Synthesis.iterations is deprecated: use solves, rounds or nodes",
+                      DeprecationWarning, stacklevel=2)
+        if self.method == "sparse":
+            return self.rounds
+        if self.method == "milp":
+            return int(self.nodes or 0)
+        return self.solves
 
     def __len__(self):
         return int(self.indices.size)
 
     def __repr__(self):
         return (f"Synthesis({self.method}: {self.indices.size} fingers, closed={self.result.closed}, "
-                f"optimal={self.optimal}, iterations={self.iterations})")
+                f"optimal={self.optimal}, solves={self.solves})")
 
 
 def _candidates(shape_or_candidates, n, spacing, friction, model, torsion, seed, where):
@@ -151,18 +171,19 @@ def exists_closure(shape_or_candidates, n=None, spacing=None, cone="exact", fric
     return Existence(bool(result.closed), result, candidates)
 
 
-class _BodySystem:
+class BodyCandidates:
     """One rigid body's candidates as synthesis sees them.
 
     Synthesis needs three things of a candidate set, which chains provide
-    too (`closure.chains`): a polyhedral basis with its matrix of wrenches
-    (`lp`), a closure test of a subset (`closure`), and a finger lower bound.
+    too (`closure.chains.ChainCandidates`): a polyhedral basis with its
+    matrix of wrenches (`lp`), a closure test of a subset (`closure`), and a
+    finger lower bound (`finger_bound`).
     """
 
-    def __init__(self, candidates, cone, solver):
+    def __init__(self, candidates: ContactSet, cone, solver: str | None):
         self.candidates, self.cone, self.solver = candidates, cone, solver
 
-    def lp(self):
+    def lp(self) -> tuple[ConeBasis, np.ndarray]:
         """A polyhedral basis for the LP steps, and its wrench matrix."""
         C = self.candidates
         lp_cone = self.cone if self.cone != "exact" or C.dim == 2 else SPATIAL_EDGES
@@ -170,22 +191,14 @@ class _BodySystem:
         c, rho = reference(C)
         return basis, basis_wrenches(C, basis, c, rho)
 
-    def closure(self, indices, tol):
+    def closure(self, indices, tol: float) -> ClosureResult:
+        """`force_closure` of the candidates at ``indices`` (None: all)."""
         subset = self.candidates if indices is None else self.candidates[np.asarray(indices)]
         return force_closure(subset, cone=self.cone, solver=self.solver, tol=tol)
 
-    def finger_bound(self, d_w):
-        return _finger_lower_bound(self.candidates, d_w)
-
-
-def simplex_vertices(d):
-    """d + 1 unit vectors around the origin: e_1 … e_d and −(1, …, 1)/√d.
-
-    The origin is interior to their convex hull (it is their combination with
-    weights 1, …, 1, √d over 1 + … + √d), so a cone containing all of them is
-    the whole space.
-    """
-    return np.vstack([np.eye(d), -np.ones((1, d)) / np.sqrt(d)])
+    def finger_bound(self, d_w: int) -> int:
+        """`finger_lower_bound` of the candidates."""
+        return finger_lower_bound(self.candidates, d_w)
 
 
 def _support_reduction(system):
@@ -198,10 +211,8 @@ def _support_reduction(system):
     """
     basis, W = system.lp()
     d_w, N = W.shape
-    A = sp.vstack([sp.csc_matrix(W), -sp.identity(N, format="csc")], format="csc")
     vertices = simplex_vertices(d_w)
-    program = ConicProgram(np.ones(N), A, np.concatenate([vertices[0], np.zeros(N)]),
-                           [Zero(d_w), NonNeg(N)])
+    program = support_program(W)
     names = solvers.available_backends()
     backend = next((b for b in ("highs", "scipy") if b in names), None)
     prepared = solvers.prepare(program, backend)
@@ -230,7 +241,7 @@ def prune_redundant(candidates, indices=None, cone="exact", solver=None, tol=1e-
     -------
     (indices, tests) : the kept candidates and the number of closure tests.
     """
-    return _prune(_BodySystem(candidates, check_cone(cone), solver), indices, tol, order)
+    return _prune(BodyCandidates(candidates, check_cone(cone), solver), indices, tol, order)
 
 
 def _prune(system, indices, tol, order=None):
@@ -251,23 +262,7 @@ def _greedy(system, tol):
     if start is None or not system.closure(start, tol).closed:
         start = np.arange(len(system.candidates))
     keep, tests = _prune(system, start, tol)
-    return keep, solves + tests, False
-
-
-def _vertex_blocks(W, basis, k):
-    """Rows shared by the sparse LP and the MILP, over x = (λ⁰ … λ^(d_w), t).
-
-    ``eq``: W λᵏ (one block per simplex vertex); ``cap``: λᵏⱼ − t_owner(j),
-    which the programs bound by 0 (t is the per-finger weight cap).
-    """
-    d_w, N = W.shape
-    K = d_w + 1
-    Wb = sp.block_diag([sp.csc_matrix(W)] * K, format="csc")
-    eq = sp.hstack([Wb, sp.csc_matrix((K * d_w, k))], format="csc")
-    owner_cols = sp.csc_matrix((np.ones(N), (np.arange(N), basis.owner)), shape=(N, k))
-    cap = sp.hstack([sp.identity(K * N, format="csc"), -sp.vstack([owner_cols] * K)],
-                    format="csc")
-    return K, simplex_vertices(d_w), K * N + k, eq, cap
+    return keep, solves + tests, 0
 
 
 def _sparse(system, tol, rounds=6):
@@ -280,17 +275,14 @@ def _sparse(system, tol, rounds=6):
     basis, W = system.lp()
     d_w, N = W.shape
     k = len(system.candidates)
-    K, vertices, n_var, eq, cap = _vertex_blocks(W, basis, k)
-    nonneg = -sp.identity(n_var, format="csc")
-    A = sp.vstack([eq, cap, nonneg], format="csc")
-    b = np.concatenate([vertices.ravel(), np.zeros(K * N + n_var)])
-    cones = [Zero(K * d_w), NonNeg(K * N + n_var)]
+    K = d_w + 1
+    program = sparse_program(W, basis.owner, k)
     weights = np.ones(k)
     t = None
     rounds_done = 0
     for _ in range(rounds):
         q = np.concatenate([np.zeros(K * N), weights])
-        sol = solvers.solve(ConicProgram(q, A, b, cones), system.solver)
+        sol = solvers.solve(program.with_data(q=q), system.solver)
         rounds_done += 1
         if not sol.ok:
             break
@@ -307,19 +299,17 @@ def _sparse(system, tol, rounds=6):
         if not system.closure(keep, tol).closed:
             keep = np.arange(k)
     keep, tests = _prune(system, keep, tol, order=None if t is None else keep[np.argsort(t[keep])])
-    return np.sort(keep), rounds_done, False
+    return np.sort(keep), rounds_done + tests, rounds_done
 
 
-def _finger_lower_bound(candidates, d_w):
+def finger_lower_bound(candidates: ContactSet, d_w: int) -> int:
     """⌈(d_w + 1)/s⌉ fingers at least, s the largest dimension of one finger's cone.
 
     A sum of pointed cones whose dimensions add up to at most d_w is pointed,
     so it is not R^(d_w): the dimensions must add up to d_w + 1 or more
     (frictionless: d_w + 1 fingers; planar hard: 2; spatial hard: 3; soft: 2).
     """
-    from .contacts import FRICTIONLESS, SOFT
-
-    model = candidates.model
+    model = candidates.model_codes
     frictional = (model != FRICTIONLESS) & (candidates.friction > 0)
     if candidates.dim == 2:
         s = 2 if frictional.any() else 1
@@ -329,39 +319,15 @@ def _finger_lower_bound(candidates, d_w):
     return int(np.ceil((d_w + 1) / s))
 
 
-def milp_program(system, margin, max_fingers=None):
-    """The exact minimum of DESIGN.md as a MILP over x = (λ⁰ … λ^(d_w), z).
-
-    minimise Σ zᵢ subject to W λᵏ = ε v_k (v_k the d_w + 1 simplex
-    vertices), 0 ≤ λᵏⱼ ≤ z_owner(j), zᵢ ∈ {0, 1}, Σ zᵢ ≥ the finger lower
-    bound (and ≤ max_fingers). Returns ``(program, K·N)``, the second the
-    index of the first z.
-    """
+def candidates_milp(system, margin: float, max_fingers: int | None = None):
+    """`closure.programs.milp_program` of a candidate system; returns (program, first z)."""
     basis, W = system.lp()
-    d_w, N = W.shape
-    k = len(system.candidates)
-    K, vertices, n_var, eq, cap = _vertex_blocks(W, basis, k)
-    bounds = sp.vstack([-sp.identity(n_var, format="csc"),
-                        sp.hstack([sp.csc_matrix((k, K * N)), sp.identity(k, format="csc")])],
-                       format="csc")
-    blocks = [eq, cap, bounds]
-    rhs = [margin * vertices.ravel(), np.zeros(K * N), np.zeros(n_var), np.ones(k)]
-    count = sp.hstack([sp.csc_matrix((1, K * N)), sp.csc_matrix(np.ones((1, k)))])
-    blocks.append(-count)
-    rhs.append([-float(system.finger_bound(d_w))])
-    if max_fingers is not None:
-        blocks.append(count)
-        rhs.append([float(max_fingers)])
-    A = sp.vstack(blocks, format="csc")
-    b = np.concatenate(rhs)
-    cones = [Zero(K * d_w), NonNeg(A.shape[0] - K * d_w)]
-    q = np.concatenate([np.zeros(K * N), np.ones(k)])
-    integer = np.arange(K * N, n_var)
-    return ConicProgram(q, A, b, cones, integer=integer), K * N
+    return milp_program(W, basis.owner, len(system.candidates), margin,
+                        system.finger_bound(W.shape[0]), max_fingers)
 
 
 def _milp(system, margin, max_fingers, time_limit):
-    program, first_z = milp_program(system, margin, max_fingers)
+    program, first_z = candidates_milp(system, margin, max_fingers)
     options = {} if time_limit is None else {"time_limit": float(time_limit)}
     sol = solvers.solve(program, system.solver, **options)
     if sol.x is None:
@@ -440,29 +406,36 @@ def synthesize(candidates, method="greedy", cone="exact", margin=1e-2, max_finge
     cone = check_cone(cone)
     margin, time_limit = check_synthesis_arguments(candidates, method, margin, max_fingers,
                                                    time_limit, solver)
-    return run_synthesis(_BodySystem(candidates, cone, solver), method, margin, max_fingers,
+    return run_synthesis(BodyCandidates(candidates, cone, solver), method, margin, max_fingers,
                          time_limit, tol)
 
 
-def run_synthesis(system, method, margin=1e-2, max_fingers=None, time_limit=None, tol=1e-7):
-    """`synthesize` on any candidate system (a rigid body's, a chain's)."""
+def run_synthesis(system, method: str, margin: float = 1e-2, max_fingers: int | None = None,
+                  time_limit: float | None = None, tol: float = 1e-7) -> Synthesis:
+    """`synthesize` on any candidate system (`BodyCandidates`, `chains.ChainCandidates`)."""
     candidates = system.candidates
     everything = system.closure(None, min(tol, 1e-9))
     if not everything.closed:
         return Synthesis(np.zeros(0, dtype=int), candidates[np.zeros(0, dtype=int)], everything,
-                         method, 1, False)
+                         method, 1, 0, None, False)
+    nodes, optimal = None, False
     if method == "greedy":
-        keep, iterations, optimal = _greedy(system, tol)
+        keep, solves, rounds = _greedy(system, tol)
     elif method == "sparse":
-        keep, iterations, optimal = _sparse(system, tol)
+        keep, solves, rounds = _sparse(system, tol)
     else:
         keep, sol, optimal = _milp(system, margin, max_fingers, time_limit)
-        iterations = int(sol.iterations or 0)
+        solves, rounds, nodes = 1, 0, sol.iterations
     chosen = candidates[keep]
     result = system.closure(keep, tol) if keep.size else everything
     if keep.size and not result.closed:
-        raise RuntimeError(f"{method} chose {keep.size} fingers that do not close the object "
-                           f"(the solver's answer failed the closure re-check; for milp, a "
-                           f"larger margin than {margin:g} keeps the targets clear of its "
-                           "feasibility tolerance)")
-    return Synthesis(keep, chosen, result, method, iterations, optimal)
+        raise SynthesisError(f"{method} chose {keep.size} fingers that do not close the object "
+                             f"(the solver's answer failed the closure re-check; for milp, a "
+                             f"larger margin than {margin:g} keeps the targets clear of its "
+                             "feasibility tolerance)")
+    return Synthesis(keep, chosen, result, method, solves, rounds, nodes, optimal)
+
+
+__all__ = ["exists_closure", "synthesize", "prune_redundant", "Existence", "Synthesis",
+           "BodyCandidates", "finger_lower_bound", "run_synthesis", "check_synthesis_arguments",
+           "candidates_milp", "simplex_vertices", "SPATIAL_EDGES", "MIN_MARGIN", "METHODS"]

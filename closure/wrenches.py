@@ -2,7 +2,7 @@
 
 The wrench of a force f at p is (f, (p − c) × f / ρ), with reference point c
 and torque scale ρ > 0; a pure moment τ (about the normal of a soft contact)
-contributes (0, τ n / ρ). Defaults (DESIGN.md): the contacts' own `center`
+contributes (0, τ n / ρ). Defaults (docs/conventions.md, "Wrenches"): the contacts' own `center`
 and `scale` (a shape's centroid and size, set by `sample_boundary`), else
 c = the mean of the contact points and ρ = the largest ‖p_i − c‖ (1 when
 all contacts sit at c). Closure does not depend on c or ρ;
@@ -16,8 +16,11 @@ from typing import NamedTuple
 
 import numpy as np
 
+from . import kernels
 from .cones import ConeBasis, check_cone, cone_basis
-from .contacts import FRICTIONLESS, SOFT, ContactSet, cross3
+from .contacts import FRICTIONLESS, SOFT, ContactSet, check_reference, cross3
+from .grasp_arrays import GraspArrays
+from .tolerances import MIN_SCALE
 
 
 class WrenchMatrix(NamedTuple):
@@ -29,36 +32,49 @@ class WrenchMatrix(NamedTuple):
     scale: float
 
 
-def reference(contacts: ContactSet, center=None, scale=None):
+def reference(contacts: ContactSet, center=None, scale=None) -> tuple[np.ndarray, float]:
     """The torque reference point c and scale ρ (see the module docstring)."""
     d = contacts.dim
     k = len(contacts)
-    if center is None and contacts.center is not None:
+    center, scale = check_reference(center, scale, d)
+    if center is None:
         center = contacts.center
-    if scale is None and contacts.scale is not None:
+    if scale is None:
         scale = contacts.scale
     points = contacts.points
     if center is None:
         c = points.sum(axis=0) / k if k else np.zeros(d)
     else:
-        try:
-            c = np.asarray(center, dtype=float)
-        except (TypeError, ValueError):
-            c = np.full(d + 1, np.nan)
-        if c.shape != (d,) or not np.isfinite(c).all():
-            raise ValueError(f"center must be a finite point of shape ({d},), got {np.shape(center)}")
+        c = center
     if scale is None:
         r = points - c
         r = math.sqrt(float(np.einsum("ij,ij->i", r, r).max())) if k else 0.0
-        rho = r if r > 1e-12 else 1.0
+        rho = r if r > MIN_SCALE else 1.0
     else:
-        try:
-            rho = float(scale)
-        except (TypeError, ValueError):
-            raise ValueError(f"scale must be a finite number > 0, got {scale!r}") from None
-        if not np.isfinite(rho) or rho <= 0:
-            raise ValueError(f"scale must be a finite number > 0, got {scale!r}")
+        rho = scale
     return c, rho
+
+
+def grasp_arrays(contacts: ContactSet, cone="exact", center=None, scale=None) -> GraspArrays:
+    """The reference (c, ρ), cone basis and wrench matrix W of a grasp.
+
+    The one place the computing path is chosen: all-hard spatial grasps go
+    through the compiled `closure.kernels` when it is enabled (which also
+    gives the Gram eigenvalues of the rank screen), every other grasp
+    through numpy (`reference`, `cone_basis`, `basis_wrenches`). ``cone``
+    is "exact" or an int m ≥ 3, already checked by `check_cone`.
+    """
+    if contacts.all_hard and kernels.enabled():
+        given = (None, None)
+        if (center is not None or scale is not None or contacts.center is not None
+                or contacts.scale is not None):
+            given = reference(contacts, center, scale)
+        out = kernels.hard_grasp_of(contacts, cone, *given)
+        if out is not None:
+            return out
+    c, rho = reference(contacts, center, scale)
+    basis = cone_basis(contacts, cone)
+    return GraspArrays(c, rho, basis, basis_wrenches(contacts, basis, c, rho))
 
 
 def wrenches(points, forces, center, scale, moments=None, axes=None):
@@ -130,7 +146,7 @@ def wrench_matrix(contacts: ContactSet, cone="exact", center=None, scale=None) -
 
 def _grasp_map(contacts, c, rho):
     k, d = len(contacts), contacts.dim
-    sizes = np.where(contacts.model == FRICTIONLESS, 1, d + (contacts.model == SOFT))
+    sizes = np.where(contacts.model_codes == FRICTIONLESS, 1, d + (contacts.model_codes == SOFT))
     start = (np.cumsum(sizes) - sizes).astype(int)
     total = int(sizes.sum())
     forces = np.zeros((total, d))

@@ -10,15 +10,43 @@ This package knows nothing about grasps; `closure` imports it, never the reverse
 """
 
 from .backend import Backend, PreparedPool, PreparedSolver
-from .errors import SolverError
-from .program import SOC, ConicProgram, NonNeg, ProgramClass, Zero
-from .registry import (available_backends, backends_for, default_backend, get_backend,
-                       prepare, solve)
+from .conic import SOC, ConicProgram, NonNeg, ProgramClass, Zero
+from .errors import InputError, SolverError
+from .registry import (
+    accepts,
+    available_backends,
+    backend_modules,
+    backends_for,
+    default_backend,
+    fallback_order,
+    get_backend,
+    is_direct,
+    prepare,
+    solve,
+)
 from .solution import Solution, Status
 
 __all__ = [
-    "ConicProgram", "Zero", "NonNeg", "SOC", "ProgramClass",
-    "Solution", "Status", "SolverError",
-    "solve", "prepare", "available_backends", "backends_for", "default_backend", "get_backend",
-    "Backend", "PreparedSolver", "PreparedPool",
+    "SOC",
+    "Backend",
+    "ConicProgram",
+    "InputError",
+    "NonNeg",
+    "PreparedPool",
+    "PreparedSolver",
+    "ProgramClass",
+    "Solution",
+    "SolverError",
+    "Status",
+    "Zero",
+    "accepts",
+    "available_backends",
+    "backend_modules",
+    "backends_for",
+    "default_backend",
+    "fallback_order",
+    "get_backend",
+    "is_direct",
+    "prepare",
+    "solve",
 ]

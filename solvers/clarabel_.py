@@ -8,15 +8,17 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
+from time import perf_counter
+from typing import Any
 
 import clarabel
 import numpy as np
 import scipy.sparse as sp
 
-from .backend import Backend, PendingPreparedSolver, finite_or_none, perf_counter
+from .backend import Backend, PendingPreparedSolver, build_time, finite_or_none
+from .conic import SOC, ConicProgram, NonNeg, ProgramClass, Zero, dense_vector
 from .errors import SolverError
 from .options import native_options
-from .program import SOC, NonNeg, ProgramClass, Zero, _dense_vector
 from .solution import Solution, Status
 
 _S = clarabel.SolverStatus
@@ -34,7 +36,8 @@ _STATUS = {
     _S.CallbackTerminated: Status.INTERRUPTED,
     _S.Unsolved: Status.UNKNOWN,
 }
-_CONE = {Zero: clarabel.ZeroConeT, NonNeg: clarabel.NonnegativeConeT, SOC: clarabel.SecondOrderConeT}
+_CONE = {Zero: clarabel.ZeroConeT, NonNeg: clarabel.NonnegativeConeT,
+         SOC: clarabel.SecondOrderConeT}
 
 
 def _settings(options):
@@ -66,7 +69,8 @@ def _inputs(program):
     return (_zero_P(program.n) if P is None else P), _cones(program.cones)
 
 
-def _solution(program, result, build_time, solve_time):
+def _solution(program, result, started, solve_time):
+    """The Solution of Clarabel's `result`, timed from `started` (solver calls: `solve_time`)."""
     status = _STATUS.get(result.status, Status.UNKNOWN)
     x = _vector(result.x, program.n)
     y = _vector(result.z, program.m)
@@ -75,10 +79,10 @@ def _solution(program, result, build_time, solve_time):
     else:
         objective = (-np.inf if status.is_unbounded else np.inf if status.is_infeasible
                      else float(result.obj_val) if x is not None else float("nan"))
-    return Solution(status, x, y, objective, "clarabel", build_time, solve_time,
-                    result.iterations, {"status": str(result.status),
-                                        "solver_time": result.solve_time,
-                                        "r_prim": result.r_prim, "r_dual": result.r_dual})
+    extras = {"status": str(result.status), "solver_time": result.solve_time,
+              "r_prim": result.r_prim, "r_dual": result.r_dual}
+    return Solution(status, x, y, objective, "clarabel", build_time(started, solve_time),
+                    solve_time, result.iterations, extras)
 
 
 def _vector(values, size):
@@ -89,10 +93,14 @@ def _vector(values, size):
 
 
 class ClarabelBackend(Backend):
+    """Clarabel's interior-point method: LP, QP, SOCP and QP+SOC."""
+
     name = "clarabel"
     classes = frozenset({ProgramClass.LP, ProgramClass.QP, ProgramClass.SOCP, ProgramClass.QPSOC})
+    reuses = True
 
-    def solve(self, program, options):
+    def solve(self, program: ConicProgram, options: dict[str, Any]) -> Solution:
+        """One Clarabel solve of `program`."""
         t0 = perf_counter()
         settings = _settings(options)
         P, cones = _inputs(program)
@@ -102,17 +110,11 @@ class ClarabelBackend(Backend):
             result = solver.solve()
         except Exception as exc:  # Clarabel raises plain exceptions on bad data
             raise SolverError(f"Clarabel failed: {exc}", "clarabel") from exc
-        t2 = perf_counter()
-        sol = _solution(program, result, 0.0, t2 - t1)
-        return _with_build(sol, (t1 - t0) + (perf_counter() - t2))
+        return _solution(program, result, t0, perf_counter() - t1)
 
-    def prepare(self, program, options):
+    def prepare(self, program: ConicProgram, options: dict[str, Any]) -> ClarabelPrepared:
+        """A `ClarabelPrepared` keeping one Clarabel solver for `program`."""
         return ClarabelPrepared(self, program, options)
-
-
-def _with_build(sol, build_time):
-    object.__setattr__(sol, "build_time", build_time)
-    return sol
 
 
 class ClarabelPrepared(PendingPreparedSolver):
@@ -126,7 +128,7 @@ class ClarabelPrepared(PendingPreparedSolver):
 
     reuses = True
 
-    def __init__(self, backend, program, options):
+    def __init__(self, backend: Backend, program: ConicProgram, options: dict[str, Any]):
         super().__init__(backend, program, options)
         self._settings = _settings(options)
         self._solver = self._new_solver()
@@ -150,11 +152,11 @@ class ClarabelPrepared(PendingPreparedSolver):
                 return None
             if (value.dtype != np.float64 or value.shape[0] != size
                     or not math.isfinite(value @ value)):
-                value = _dense_vector(value, key, size)
+                value = dense_vector(value, key, size)
             out[key] = np.array(value, dtype=float)
         return out
 
-    def solve(self, q=None, A=None, b=None, P=None):
+    def _solve(self, q, A, b, P):
         t0 = perf_counter()
         update = {}
         if q is not None or A is not None or b is not None or P is not None:
@@ -173,16 +175,14 @@ class ClarabelPrepared(PendingPreparedSolver):
         try:
             if update:
                 if self._solver.is_data_update_allowed():
-                    # Clarabel converts a list several times faster than a numpy array
+                    # Clarabel converts a list faster than a numpy array
                     self._solver.update(**{k: v.tolist() for k, v in update.items()})
                 else:
                     self._solver = self._new_solver()
             result = self._solver.solve()
         except Exception as exc:
             raise SolverError(f"Clarabel failed: {exc}", "clarabel") from exc
-        t2 = perf_counter()
-        sol = _solution(self._program, result, 0.0, t2 - t1)
-        return _with_build(sol, (t1 - t0) + (perf_counter() - t2))
+        return _solution(self._program, result, t0, perf_counter() - t1)
 
 
 BACKEND = ClarabelBackend()

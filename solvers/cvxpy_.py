@@ -32,6 +32,8 @@ cvxpy's thin interface). The solver's own report is in ``extras``.
 from __future__ import annotations
 
 import warnings
+from time import perf_counter
+from typing import Any
 
 import cvxpy as cp
 import numpy as np
@@ -39,11 +41,17 @@ from cvxpy.constraints import SOC as CvxpySOC
 from cvxpy.constraints import NonNeg as CvxpyNonNeg
 from cvxpy.error import SolverError as CvxpySolverError
 
-from .backend import (Backend, farkas_certificate, finite_or_none, perf_counter,
-                      recession_program, unbounded_ray)
-from .errors import SolverError
+from .backend import (
+    Answer,
+    Backend,
+    farkas_certificate,
+    finite_or_none,
+    recession_program,
+    unbounded_ray,
+)
+from .conic import SOC, ConicProgram, NonNeg, ProgramClass, Zero
+from .errors import InputError, SolverError
 from .options import COMMON, native_options
-from .program import SOC, ConicProgram, NonNeg, ProgramClass, Zero
 from .solution import Solution, Status
 
 _STATUS = {
@@ -58,8 +66,8 @@ _STATUS = {
     "infeasible_or_unbounded": Status.UNKNOWN,
 }
 
-#: solvers cvxpy offers for LPs that fail on them: ProxQP (P = 0) declared 17
-#: of 20 small feasible random LPs infeasible
+#: solvers cvxpy offers for LPs that fail on them: ProxQP (P = 0) declares
+#: many small feasible random LPs infeasible
 _NO_LP = frozenset({"PROXQP"})
 
 #: keyword arguments of ``cvxpy.Problem.solve`` itself, not solver settings
@@ -88,7 +96,7 @@ def _check_names(backend, solver, names):
                           f"{', '.join(sorted(allowed))}", backend.name)
 
 
-def build_cvxpy(program):
+def build_cvxpy(program: ConicProgram) -> tuple[cp.Problem, cp.Variable, list[Any]]:
     """The program as a `cvxpy.Problem`.
 
     Returns
@@ -129,12 +137,12 @@ def build_cvxpy(program):
     return cp.Problem(cp.Minimize(objective), constraints), x, per_cone
 
 
-def installed():
+def installed() -> list[str]:
     """The solvers cvxpy can call, in cvxpy's (upper-case) spelling."""
     return list(cp.installed_solvers())
 
 
-def make(name=None):
+def make(name: str | None = None) -> CvxpyBackend:
     """The backend ``cvxpy`` (name None) or ``cvxpy:NAME`` (any case)."""
     if name is None or str(name).upper() == "HIGHS":
         import importlib.util
@@ -153,7 +161,7 @@ def make(name=None):
     return CvxpyBackend(match)
 
 
-def solver_classes(solver):
+def solver_classes(solver: str) -> frozenset[ProgramClass]:
     """Program classes cvxpy can hand to `solver`, from cvxpy's solver metadata."""
     from cvxpy.reductions.solvers import defines
 
@@ -173,7 +181,7 @@ def solver_classes(solver):
     if qp is not None and qp.MIP_CAPABLE:
         out.update({ProgramClass.MILP, ProgramClass.MIQP})
     if conic is not None and conic.MIP_CAPABLE:
-        mi = getattr(conic, "MI_SUPPORTED_CONSTRAINTS", conic.SUPPORTED_CONSTRAINTS)
+        mi = conic.MI_SUPPORTED_CONSTRAINTS
         if CvxpyNonNeg in mi:
             out.add(ProgramClass.MILP)
         if CvxpySOC in mi:
@@ -186,9 +194,10 @@ def solver_classes(solver):
 def _chosen_solver(problem, common):
     """The solver cvxpy would pick, needed to translate the common options."""
     try:
-        return problem._construct_chain().reductions[-1].name()
-    except Exception as exc:
-        raise ValueError(f"options {sorted(common)} need a named solver here "
+        _, chain, _ = problem.get_problem_data(solver=None)
+        return chain.solver.name()
+    except Exception as exc:  # noqa: BLE001 - whatever keeps cvxpy from choosing
+        raise InputError(f"options {sorted(common)} need a named solver here "
                          f"(backend 'cvxpy:NAME'): cvxpy would not say which it picks ({exc})"
                          ) from None
 
@@ -210,7 +219,7 @@ def _cone_duals(program, per_cone):
 class CvxpyBackend(Backend):
     """cvxpy with one named solver, or with cvxpy's own choice (solver None)."""
 
-    def __init__(self, solver):
+    def __init__(self, solver: str | None):
         self.solver = solver
         if solver is None:
             self.name = "cvxpy"
@@ -268,7 +277,8 @@ class CvxpyBackend(Backend):
                                   self.name)
         return None
 
-    def solve(self, program, options):
+    def solve(self, program: ConicProgram, options: dict[str, Any]) -> Solution:
+        """One cvxpy solve of `program` (more when the status needs settling)."""
         t0 = perf_counter()
         if program.kind not in self.classes:
             self.check_class(program)
@@ -292,22 +302,20 @@ class CvxpyBackend(Backend):
                               f"{ {k: v for k, v in options.items() if k not in COMMON} })",
                               self.name)
         compile_time = problem.compilation_time or 0.0
-        solve_time = getattr(problem, "_solve_time", None)
+        solve_time = problem._solve_time  # cvxpy's timing of the solver call; nothing public has it
         if solve_time is None:
             solve_time = max((t2 - t1) - compile_time, 0.0)
-        sol = self._solution(program, problem, x, per_cone, failure, common, solve_time)
+        answer = self._answer(program, problem, x, per_cone, failure, common, solve_time)
         undecided = (failure is not None and program.integer is not None) or \
             problem.status == "infeasible_or_unbounded"
-        if undecided or sol.extras.get("implausible"):
+        if undecided or answer.extras.get("implausible"):
             t3 = perf_counter()
             if undecided:
-                sol = self._settle(program, sol, solver, kwargs, failure is None)
+                answer = self._settle(program, answer, solver, kwargs, failure is None)
             else:
-                sol = self._ray(program, sol, solver, kwargs)
+                answer = self._ray(program, answer, solver, kwargs)
             solve_time += perf_counter() - t3
-        object.__setattr__(sol, "solve_time", solve_time)
-        object.__setattr__(sol, "build_time", (perf_counter() - t0) - solve_time)
-        return sol
+        return answer.solution(self.name, t0, solve_time)
 
     def _settle(self, program, sol, solver, kwargs, either):
         """INFEASIBLE or UNBOUNDED for "infeasible or unbounded" (`either`) or a failed MILP.
@@ -317,27 +325,25 @@ class CvxpyBackend(Backend):
         MILP whose failure came with an unbounded relaxation is unbounded
         (rational data). Otherwise `sol` stands.
         """
-        zero_cost = ConicProgram._trusted(np.zeros(program.n), program.A, program.b,
-                                          program.cones, None, program.integer)
+        zero_cost = ConicProgram.from_trusted(np.zeros(program.n), program.A, program.b,
+                                              program.cones, None, program.integer)
         feasibility, _, _ = build_cvxpy(zero_cost)
         if self._run(feasibility, solver, False, kwargs) is not None:
             return sol
         extras = dict(sol.extras, settled_by=f"zero-cost solve: {feasibility.status}")
         if feasibility.status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
-            return Solution(status=Status.INFEASIBLE, x=None, y=None, objective=np.inf,
-                            backend=self.name, extras=extras)
+            return Answer(Status.INFEASIBLE, None, None, np.inf, None, extras)
         if feasibility.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
             return sol
         if not either:
-            relaxed = ConicProgram._trusted(program.q, program.A, program.b, program.cones,
-                                            program.P, None)
+            relaxed = ConicProgram.from_trusted(program.q, program.A, program.b, program.cones,
+                                                program.P, None)
             relaxation, _, _ = build_cvxpy(relaxed)
             if self._run(relaxation, solver, False, kwargs) is not None or \
                     relaxation.status not in (cp.UNBOUNDED, cp.UNBOUNDED_INACCURATE):
                 return sol
             extras["settled_by"] += f"; relaxation: {relaxation.status}"
-        return Solution(status=Status.UNBOUNDED, x=None, y=None, objective=-np.inf,
-                        backend=self.name, extras=extras)
+        return Answer(Status.UNBOUNDED, None, None, -np.inf, None, extras)
 
     def _ray(self, program, sol, solver, kwargs):
         """UNBOUNDED with a ray for an implausible OPTIMAL answer at a feasible x, if one exists.
@@ -357,11 +363,11 @@ class CvxpyBackend(Backend):
         ray = unbounded_ray(program, ray) if ray is not None and program.q @ ray < -1e-9 else None
         if ray is None:
             return sol
-        return Solution(status=Status.UNBOUNDED, x=ray, y=None, objective=-np.inf,
-                        backend=self.name, iterations=sol.iterations,
-                        extras=dict(sol.extras, settled_by="a ray of descent at a feasible x"))
+        return Answer(Status.UNBOUNDED, ray, None, -np.inf, sol.iterations,
+                      dict(sol.extras, settled_by="a ray of descent at a feasible x"))
 
-    def _solution(self, program, problem, x_var, per_cone, failure, common, solve_time):
+    def _answer(self, program, problem, x_var, per_cone, failure, common, solve_time):
+        """The Answer for cvxpy's solved `problem` (or its `failure` message)."""
         extras = {"status": failure or problem.status,
                   "compilation_time": problem.compilation_time}
         stats = problem.solver_stats if failure is None else None
@@ -369,8 +375,7 @@ class CvxpyBackend(Backend):
             extras.update(solver=stats.solver_name, solver_solve_time=stats.solve_time,
                           solver_setup_time=stats.setup_time)
         if failure is not None:
-            return Solution(status=Status.NUMERICAL_ERROR, x=None, y=None,
-                            objective=float("nan"), backend=self.name, extras=extras)
+            return Answer(Status.NUMERICAL_ERROR, None, None, float("nan"), None, extras)
         status = _STATUS.get(problem.status, Status.UNKNOWN)
         time_limit = common.get("time_limit")
         if status is Status.ITERATION_LIMIT and time_limit and solve_time >= 0.9 * time_limit:
@@ -392,17 +397,16 @@ class CvxpyBackend(Backend):
                     not _plausible(program, x, y, objective, common.get("tol")):
                 status = Status.OPTIMAL_INACCURATE
                 extras["implausible"] = True
-        iterations = getattr(stats, "num_iters", None)
-        return Solution(status=status, x=x, y=y, objective=objective, backend=self.name,
-                        iterations=int(iterations) if iterations is not None else None,
-                        extras=extras)
+        iterations = stats.num_iters if stats is not None else None
+        return Answer(status, x, y, objective,
+                      int(iterations) if iterations is not None else None, extras)
 
 
 def _plausible(program, x, y, objective, tol):
     """A loose KKT check of an OPTIMAL answer (10·tol, default 1e-3, relative to the data).
 
     Catches answers cvxpy passes on as optimal that are far off (HiGHS's QP
-    solver calls unbounded QPs optimal at |x| ~ 1e7).
+    solver can call an unbounded QP optimal, at a huge x).
     """
     eps = 10.0 * (tol if tol else 1e-4)
     size = 1.0 + max(float(np.abs(program.q).max(initial=0.0)),

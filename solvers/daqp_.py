@@ -3,15 +3,17 @@ called through its own Python API (no qpsolvers in the path).
 
 DAQP works on dense data and is the fastest backend for small LPs and QPs
 (a handful of variables, tens of rows), such as the polar programs of
-`closure.metrics.task_resistance` (~7 µs each against ~55 µs for
-Clarabel): its answers are vertices of the active set, not interior-point
-approximations. Not a default for any program class: it has no Farkas
-certificates, and dense data do not scale. Translation: a Zero row becomes
-``b ≤ a·x ≤ b`` (DAQP's equality sense 5), a NonNeg row ``a·x ≤ b``; P goes
-in dense (programs beyond `MAX_DENSE_ENTRIES` are refused). A one-shot LP
+`closure.metrics.task_resistance` (benchmarks/metrics_speed.py measures
+it against Clarabel): an active-set method has no interior-point
+iterations to run, and its answers are vertices of the active set, not
+interior-point approximations. Not a default for any program class: it
+has no Farkas certificates, and dense data do not scale. Translation: a
+Zero row becomes ``b ≤ a·x ≤ b`` (DAQP's equality sense 5), a NonNeg row
+``a·x ≤ b``; P goes in dense (programs beyond `MAX_DENSE_ENTRIES` are
+refused, and `DaqpBackend.max_dense_entries` says so ahead). A one-shot LP
 passes no H; the prepared workspace (`daqp.Model`) needs one and gets
-zeros, which DAQP solves by proximal-point iterations, whose dual drift
-(~1e-6) this module turns off by default (``eta_prox=1e-12``, as qpsolvers
+zeros, which DAQP solves by proximal-point iterations, whose drift of the
+duals this module turns off by default (``eta_prox=1e-12``, as qpsolvers
 does; the user's value wins).
 
 Conventions of this backend:
@@ -32,14 +34,16 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
+from time import perf_counter
+from typing import Any
 
 import daqp
 import numpy as np
 
-from .backend import Backend, PendingPreparedSolver, _stack, perf_counter, unbounded_ray
+from .backend import Backend, PendingPreparedSolver, build_time, stack_rows, unbounded_ray
+from .conic import ConicProgram, ProgramClass, dense_vector
 from .errors import SolverError
 from .options import native_options
-from .program import ProgramClass, _dense_vector
 from .solution import Solution, Status
 
 _STATUS = {
@@ -78,12 +82,16 @@ def _settings(options):
 MAX_DENSE_ENTRIES = 4_000_000
 
 
+def _dense_entries(program):
+    return program.m * program.n + (program.n ** 2 if program.P is not None else 0)
+
+
 class _Dense:
     """The program in DAQP's form: H (None for an LP), f, A, bounds and senses."""
 
     def __init__(self, program):
         n, m = program.n, program.m
-        entries = m * n + (n * n if program.P is not None else 0)
+        entries = _dense_entries(program)
         if entries > MAX_DENSE_ENTRIES:
             raise SolverError(f"DAQP works on dense data: this program ({m} rows, {n} columns) "
                               f"needs {entries} entries, more than MAX_DENSE_ENTRIES = "
@@ -97,6 +105,14 @@ class _Dense:
         self.zero = zero
         self.set_b(program.b)
         self.f = np.array(program.q, dtype=float)
+
+    @classmethod
+    def of_arrays(cls, A, sense, upper, lower, f):
+        """An LP in DAQP's form from its arrays as they are."""
+        self = cls.__new__(cls)
+        self.lp, self.H, self.f, self.A = True, None, f, A
+        self.sense, self.upper, self.lower = sense, upper, lower
+        return self
 
     def set_b(self, b):
         self.upper = np.array(b, dtype=float)
@@ -171,13 +187,12 @@ def _ray(program, dense, settings):
         rows.append(dense.H)
         senses.append(np.full(n, _EQUALITY, dtype=np.int32))
     A = np.vstack(rows)
-    recession = _Dense.__new__(_Dense)
-    recession.H, recession.f, recession.A = None, dense.f, A
-    recession.sense = np.concatenate([np.zeros(n, dtype=np.int32)] + senses)
     # the first n bounds are DAQP's simple bounds |d_j| ≤ 1, then the rows with right side 0
     zero_rows = np.concatenate([dense.zero] + ([np.ones(n, bool)] if program.P is not None else []))
-    recession.upper = np.concatenate([np.ones(n), np.zeros(A.shape[0])])
-    recession.lower = np.concatenate([-np.ones(n), np.where(zero_rows, 0.0, -_INF)])
+    recession = _Dense.of_arrays(
+        A, np.concatenate([np.zeros(n, dtype=np.int32)] + senses),
+        np.concatenate([np.ones(n), np.zeros(A.shape[0])]),
+        np.concatenate([-np.ones(n), np.where(zero_rows, 0.0, -_INF)]), dense.f)
     x, flag, _ = _call(recession, settings)
     if _STATUS.get(flag) is not Status.OPTIMAL:
         return None
@@ -201,21 +216,31 @@ def _solution(program_now, dense, settings, t0, call=_call):
     else:
         x = None
         objective = np.inf if status is Status.INFEASIBLE else float("nan")
-    build = max(0.0, (perf_counter() - t0) - solve_time)
-    return Solution(status, x, y, objective, "daqp", build, solve_time, info["iterations"],
-                    {"exitflag": flag, "nodes": info["nodes"]})
+    extras = {"exitflag": flag, "nodes": info["nodes"]}
+    return Solution(status, x, y, objective, "daqp", build_time(t0, solve_time), solve_time,
+                    info["iterations"], extras)
 
 
 class DaqpBackend(Backend):
+    """DAQP's dual active-set method on dense data: LP and QP, up to `MAX_DENSE_ENTRIES`."""
+
     name = "daqp"
     classes = frozenset({ProgramClass.LP, ProgramClass.QP})
+    reuses = True
 
-    def solve(self, program, options):
+    @property
+    def max_dense_entries(self) -> int:
+        """The module's `MAX_DENSE_ENTRIES`, read at each call."""
+        return MAX_DENSE_ENTRIES
+
+    def solve(self, program: ConicProgram, options: dict[str, Any]) -> Solution:
+        """One DAQP solve of `program` (dense: SolverError beyond `MAX_DENSE_ENTRIES`)."""
         self.check_class(program)
         t0 = perf_counter()
         return _solution(lambda: program, _Dense(program), _settings(options), t0)
 
-    def prepare(self, program, options):
+    def prepare(self, program: ConicProgram, options: dict[str, Any]) -> DaqpPrepared:
+        """A `DaqpPrepared` keeping one DAQP workspace for `program`."""
         return DaqpPrepared(self, program, options)
 
 
@@ -231,14 +256,12 @@ class DaqpPrepared(PendingPreparedSolver):
 
     reuses = True
 
-    def __init__(self, backend, program, options):
-        super().__init__(backend, program, options)
+    def __init__(self, backend: Backend, program: ConicProgram, options: dict[str, Any]):
+        super().__init__(backend, program, options)  # sets the program: `_program_set`
         self._settings = _settings(options)
-        self._dense = _Dense(program)
         self._workspace = _Workspace(self._settings)
-        self._scatter = None
 
-    def solve(self, q=None, A=None, b=None, P=None):
+    def _solve(self, q, A, b, P):
         t0 = perf_counter()
         dense = self._dense
         if P is not None or not (A is None or self._is_values(A, "A")):
@@ -249,9 +272,8 @@ class DaqpPrepared(PendingPreparedSolver):
         return _solution(lambda: self.program, dense, self._settings, t0, self._workspace)
 
     def _program_set(self, program):
-        if hasattr(self, "_workspace"):  # not while PreparedSolver.__init__ sets the first
-            self._dense = _Dense(program)
-            self._scatter = None
+        self._dense = _Dense(program)
+        self._scatter = None
 
     def _sizes(self, key):
         p = self._program
@@ -265,7 +287,7 @@ class DaqpPrepared(PendingPreparedSolver):
     def _set(self, **new):
         """Check every new vector first, then apply them all (none when one is bad)."""
         checked = {key: (value if self._is_values(value, key)
-                         else _dense_vector(value, key, self._sizes(key))).copy()
+                         else dense_vector(value, key, self._sizes(key))).copy()
                    for key, value in new.items() if value is not None}
         dense = self._dense
         for key, value in checked.items():
@@ -279,12 +301,12 @@ class DaqpPrepared(PendingPreparedSolver):
                     self._scatter = _Scatter(self._program.A)
                 dense.A = self._scatter(value)
 
-    def solve_many(self, q=None, b=None, A=None):
+    def _solve_many(self, q, b, A):
         """One Solution per row of q or b (after a new A), checked once, solved in one loop."""
-        rows = _stack(q, b, self._program)
+        rows = stack_rows(q, b, self._program)
         if A is not None:
             if not self._is_values(A, "A"):
-                return super().solve_many(q=q, b=b, A=A)
+                return super()._solve_many(q, b, A)
             self._set(A=A)
         dense, key = self._dense, "q" if q is not None else "b"
         out = []

@@ -29,9 +29,9 @@ Conventions of this backend:
   pass ``mip_rel_gap=0`` for an exact proof). At a time, node or iteration
   limit with an incumbent, ``x`` is the incumbent and the status the limit.
 
-Output is off unless ``verbose=True``. The instance class is highspy's
-compiled base class of `highspy.Highs`, without the Python callback layer,
-which costs time and prints HiGHS's banner on the first construction.
+Output is off unless ``verbose=True``. Instances are `highspy.Highs`, one
+per thread and set of options reused across solves; its once-per-process
+banner, where highspy prints one, goes to /dev/null (`silence_banner`).
 Processes forked after HiGHS has run get its thread pool reset, without
 which HiGHS hangs in the child.
 """
@@ -39,23 +39,23 @@ which HiGHS hangs in the child.
 from __future__ import annotations
 
 import os
+import sys
 import threading
+from time import perf_counter
+from typing import Any
 
 import highspy
 import numpy as np
 
-from .backend import (Backend, PreparedSolver, empty_program_answer, perf_counter,
-                      recession_program)
+from .backend import Answer, Backend, PreparedSolver, empty_program_answer, recession_program
+from .conic import ConicProgram, ProgramClass, cone_violation
 from .errors import SolverError
 from .options import native_options
-from .program import ProgramClass, cone_violation
 from .solution import Solution, Status
 
 
 def _quiet(make):
     """Call `make()` with file descriptor 1 sent to /dev/null."""
-    import sys
-
     try:
         sys.stdout.flush()
         saved = os.dup(1)
@@ -74,23 +74,18 @@ def _quiet(make):
 _banner_done = False
 
 
-def silence_banner():
+def silence_banner() -> None:
     """Let highspy print its once-per-process banner into /dev/null now.
 
-    The `highspy.Highs` wrapper prints it on its first construction; the
-    qpsolvers and cvxpy paths build such wrappers, so they call this first.
+    Versions of highspy that print one do so on the first construction of
+    a `highspy.Highs`; this backend, and the qpsolvers and cvxpy paths to
+    HiGHS, call this before they build one.
     """
     global _banner_done
     if not _banner_done:
         _banner_done = True
         _quiet(highspy.Highs)
 
-
-try:
-    from highspy._core import _Highs as _HighsClass
-except ImportError:  # a highspy without the private base: silence its first banner
-    _HighsClass = highspy.Highs
-    silence_banner()
 
 _INF = highspy.kHighsInf
 _M = highspy.HighsModelStatus
@@ -113,7 +108,7 @@ _STATUS = {
 }
 _STATUS.update({getattr(_M, name): status for name, status in (
     ("kMemoryLimit", Status.UNKNOWN), ("kHighsInterrupt", Status.INTERRUPTED))
-    if hasattr(_M, name)})
+    if hasattr(_M, name)})  # statuses of newer highspy versions
 _MODEL_ERRORS = (_M.kLoadError, _M.kModelError)
 _FEASIBLE = int(highspy.kSolutionStatusFeasible)
 _K_ERROR = highspy.HighsStatus.kError
@@ -126,10 +121,9 @@ _CERT_TOL = 1e-6
 def _after_fork():
     global _local
     _local = threading.local()
-    try:
-        _HighsClass.resetGlobalScheduler(True)
-    except Exception:  # pragma: no cover - older highspy without the call
-        pass
+    reset = getattr(highspy.Highs, "resetGlobalScheduler", None)  # highspy 1.8 and later
+    if reset is not None:
+        reset(True)
 
 
 _local = threading.local()
@@ -138,7 +132,8 @@ if hasattr(os, "register_at_fork"):
 
 
 def _new_highs(native):
-    h = _HighsClass()
+    silence_banner()
+    h = highspy.Highs()
     h.setOptionValue("output_flag", False)
     for key, value in native.items():
         if h.setOptionValue(key, value) == _K_ERROR:
@@ -328,8 +323,8 @@ def _ray_of(answer):
     return ray if has else None
 
 
-def _solution(program, raw):
-    """The Solution for HiGHS's answer `raw` (translation only, no solver calls)."""
+def _answer(program, raw):
+    """The Answer for what HiGHS returned, `raw` (translation only, no solver calls)."""
     mip = program.integer is not None
     info, model_status = raw.info, raw.model_status
     status = _STATUS.get(model_status, Status.UNKNOWN)
@@ -376,15 +371,18 @@ def _solution(program, raw):
         objective = info.objective_function_value if model_status != _M.kModelEmpty else 0.0
     else:
         objective = float("nan")
-    return Solution(status=status, x=x, y=y, objective=objective, backend="highs",
-                    iterations=iterations, extras=extras)
+    return Answer(status, x, y, objective, iterations, extras)
 
 
 class HighsBackend(Backend):
+    """HiGHS: dual simplex for LP, its active-set solver for QP, branch and cut for MILP."""
+
     name = "highs"
     classes = frozenset({ProgramClass.LP, ProgramClass.QP, ProgramClass.MILP})
+    reuses = True
 
-    def solve(self, program, options):
+    def solve(self, program: ConicProgram, options: dict[str, Any]) -> Solution:
+        """One HiGHS solve of `program` (a QP's optimum checked, see `_check_qp`)."""
         t0 = perf_counter()
         native = _native(program, options)
         data = program.cached("highs", lambda: _Data(program))
@@ -392,43 +390,36 @@ class HighsBackend(Backend):
         h = _instance(native)
         data.pass_to(h, program.q, program.b)
         raw = _Raw(h, program, _run(h), native)
-        t2 = perf_counter()
-        sol = _solution(program, raw)
-        if program.P is not None and sol.status is Status.OPTIMAL:
+        solve_time = perf_counter() - t1
+        answer = _answer(program, raw)
+        if program.P is not None and answer.status is Status.OPTIMAL:
             t3 = perf_counter()
-            sol = self._check_qp(program, sol, options)
-            t2 += perf_counter() - t3
-        return _with_times(sol, (t1 - t0) + (perf_counter() - t2), t2 - t1)
+            answer = self._check_qp(program, answer, options)
+            solve_time += perf_counter() - t3
+        return answer.solution("highs", t0, solve_time)
 
-    def _check_qp(self, program, sol, options):
+    def _check_qp(self, program, answer, options):
         """Re-examine a QP that HiGHS calls optimal but fails KKT.
 
-        HiGHS's QP solver reports unbounded QPs as optimal at |x| ~ 1e7; the
-        recession LP (`recession_program`) tells UNBOUNDED (with its ray)
-        from merely inaccurate.
+        HiGHS's QP solver can report an unbounded QP as optimal, at a huge
+        x; the recession LP (`recession_program`) tells UNBOUNDED (with its
+        ray) from merely inaccurate.
         """
-        res = program.residuals(sol.x, sol.y) if sol.y is not None else {"dual": np.inf}
+        res = program.residuals(answer.x, answer.y) if answer.y is not None else {"dual": np.inf}
         scale = 1.0 + float(np.abs(program.q).max(initial=0.0))
         if res["dual"] <= 1e-5 * scale:
-            return sol
+            return answer
         ray = self.solve(recession_program(program), {k: v for k, v in options.items()
                                                       if k != "max_iter"})
         if ray.ok and ray.objective < -1e-9:
-            return Solution(status=Status.UNBOUNDED, x=ray.x, y=None, objective=-np.inf,
-                            backend="highs", iterations=sol.iterations,
-                            extras=dict(sol.extras, settled="KKT failed; recession LP has a ray"))
-        return Solution(status=Status.OPTIMAL_INACCURATE, x=sol.x, y=sol.y,
-                        objective=sol.objective, backend="highs", iterations=sol.iterations,
-                        extras=dict(sol.extras, settled="KKT failed; no ray"))
+            return Answer(Status.UNBOUNDED, ray.x, None, -np.inf, answer.iterations,
+                          dict(answer.extras, settled="KKT failed; recession LP has a ray"))
+        return answer._replace(status=Status.OPTIMAL_INACCURATE,
+                               extras=dict(answer.extras, settled="KKT failed; no ray"))
 
-    def prepare(self, program, options):
+    def prepare(self, program: ConicProgram, options: dict[str, Any]) -> HighsPrepared:
+        """A `HighsPrepared` keeping one HiGHS instance for `program`."""
         return HighsPrepared(self, program, options)
-
-
-def _with_times(sol, build_time, solve_time):
-    object.__setattr__(sol, "build_time", build_time)
-    object.__setattr__(sol, "solve_time", solve_time)
-    return sol
 
 
 class HighsPrepared(PreparedSolver):
@@ -442,7 +433,7 @@ class HighsPrepared(PreparedSolver):
 
     reuses = True
 
-    def __init__(self, backend, program, options):
+    def __init__(self, backend: Backend, program: ConicProgram, options: dict[str, Any]):
         super().__init__(backend, program, options)
         self._native = _native(program, options)
         self._data = _Data(program)
@@ -451,7 +442,7 @@ class HighsPrepared(PreparedSolver):
         self._h = _new_highs(self._native)
         self._data.pass_to(self._h, program.q, program.b)
 
-    def solve(self, q=None, A=None, b=None, P=None):
+    def _solve(self, q, A, b, P):
         t0 = perf_counter()
         changed = q is not None or A is not None or b is not None or P is not None
         data, h = self._data, self._h
@@ -484,9 +475,7 @@ class HighsPrepared(PreparedSolver):
         except Exception as exc:
             raise SolverError(f"HiGHS failed: {exc}", "highs") from exc
         raw = _Raw(h, self.program, _run(h), self._native)
-        t2 = perf_counter()
-        sol = _solution(self.program, raw)
-        return _with_times(sol, (t1 - t0) + (perf_counter() - t2), t2 - t1)
+        return _answer(self.program, raw).solution("highs", t0, perf_counter() - t1)
 
 
 BACKEND = HighsBackend()

@@ -9,6 +9,11 @@ options through to the solver.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import Any
+
+from .errors import InputError
+
 COMMON = ("tol", "time_limit", "max_iter", "verbose")
 
 _TOL = {
@@ -40,12 +45,12 @@ _VERBOSE = {
 }
 
 
-def native_options(solver, options):
+def native_options(solver: str, options: Mapping[str, Any]) -> dict[str, Any]:
     """Translate the common option names for `solver` (lower-case name).
 
     Returns a new dict of the solver's own settings. A common name the
-    solver has no setting for raises ValueError, naming it, so that a user
-    never believes a tolerance was applied when it was not.
+    solver has no setting for raises `InputError` (a ValueError), naming it,
+    so that a user never believes a tolerance was applied when it was not.
     """
     out = {}
     for key, value in options.items():
@@ -57,7 +62,7 @@ def native_options(solver, options):
         table = {"tol": _TOL, "time_limit": _TIME, "max_iter": _ITER, "verbose": _VERBOSE}[key]
         names = table.get(solver)
         if names is None:
-            raise ValueError(
+            raise InputError(
                 f"option {key!r} has no equivalent for solver {solver!r}; "
                 "pass the solver's own setting instead"
             )

@@ -9,30 +9,35 @@ infeasibility certificate (``Aᵀy = 0``, ``bᵀy < 0``, y ≥ 0 on NonNeg rows)
 Defaults that differ from OSQP's own: ``eps_abs = eps_rel = 1e-6`` (OSQP's
 1e-3 is too loose for exact LP answers; each is kept when the user gives it
 or ``tol``), ``polishing = True`` (an active-set refinement that makes LP and
-QP answers accurate to ~1e-9 whenever it succeeds; ``extras["status_polish"]``
-says whether it did) and ``verbose = False``. The deprecated names ``polish``
-and ``warm_start`` are accepted for ``polishing`` and ``warm_starting``.
+QP answers far more accurate than OSQP's tolerances whenever it succeeds;
+``extras["status_polish"]`` says whether it did) and ``verbose = False``.
+The deprecated names ``polish`` and ``warm_start`` are accepted for
+``polishing`` and ``warm_starting``.
 
 A non-convex P (OSQP's non-convexity error at setup or its ``non convex``
 status) raises `SolverError`: P must be positive semidefinite, so this is a
 malformed program, not an answer.
 
 The compiled extension of the default algebra (``osqp.OSQP().ext``) is used
-directly rather than the ``osqp.OSQP`` wrapper, whose setup costs ~250 µs of
-Python (algebra probing, sparse copies and checks) per call. OSQP's C code
-prints its error messages to stdout even when ``verbose`` is False.
+directly rather than the ``osqp.OSQP`` wrapper, whose setup runs Python
+code (algebra probing, sparse copies and checks) on every call, more than
+the solve itself on small programs. OSQP's C code prints its error
+messages to stdout even when ``verbose`` is False.
 """
 
 from __future__ import annotations
+
+from time import perf_counter
+from typing import Any
 
 import numpy as np
 import osqp
 import scipy.sparse as sp
 
-from .backend import Backend, PreparedSolver, finite_or_none, perf_counter
+from .backend import Backend, PreparedSolver, build_time, finite_or_none
+from .conic import ConicProgram, ProgramClass
 from .errors import SolverError
 from .options import native_options
-from .program import ProgramClass
 from .solution import Solution, Status
 
 _ext = osqp.OSQP().ext
@@ -75,7 +80,8 @@ def _settings(options):
         try:
             setattr(settings, key, value)
         except TypeError as exc:
-            raise SolverError(f"bad value {value!r} for OSQP setting {key!r}: {exc}", "osqp") from None
+            raise SolverError(f"bad value {value!r} for OSQP setting {key!r}: {exc}",
+                              "osqp") from None
     return settings
 
 
@@ -129,7 +135,8 @@ def _setup(P, q, A, lower, upper, settings):
         raise SolverError(f"OSQP setup failed: {exc}", "osqp") from exc
 
 
-def _solution(program, solver, solve_time):
+def _solution(program, solver, started, solve_time):
+    """The Solution of OSQP's answer, timed from `started` (solver calls: `solve_time`)."""
     info = solver.info
     code = info.status_val
     if code == _NON_CVX:
@@ -144,26 +151,26 @@ def _solution(program, solver, solve_time):
         x = finite_or_none(result.x, program.n)
         y = finite_or_none(result.y, program.m)
         objective = float(info.obj_val) if x is not None else float("nan")
+    extras = {"status": info.status, "status_polish": info.status_polish,
+              "solver_time": info.run_time, "setup_time": info.setup_time,
+              "polish_time": info.polish_time, "prim_res": info.prim_res,
+              "dual_res": info.dual_res, "duality_gap": info.duality_gap}
     return Solution(
         status=status, x=x, y=y, objective=objective, backend="osqp",
-        solve_time=solve_time, iterations=int(info.iter),
-        extras={"status": info.status, "status_polish": info.status_polish,
-                "solver_time": info.run_time, "setup_time": info.setup_time,
-                "polish_time": info.polish_time, "prim_res": info.prim_res,
-                "dual_res": info.dual_res, "duality_gap": info.duality_gap},
+        build_time=build_time(started, solve_time), solve_time=solve_time,
+        iterations=int(info.iter), extras=extras,
     )
 
 
-def _with_build(sol, build_time):
-    object.__setattr__(sol, "build_time", build_time)
-    return sol
-
-
 class OSQPBackend(Backend):
+    """OSQP's ADMM method: LP and QP."""
+
     name = "osqp"
     classes = frozenset({ProgramClass.LP, ProgramClass.QP})
+    reuses = True
 
-    def solve(self, program, options):
+    def solve(self, program: ConicProgram, options: dict[str, Any]) -> Solution:
+        """One OSQP solve of `program`."""
         t0 = perf_counter()
         settings = _settings(options) if options else _default_settings()
         P = program.P_triu if program.P is not None else _empty_p(program.n)
@@ -171,11 +178,10 @@ class OSQPBackend(Backend):
         t1 = perf_counter()
         solver = _setup(P, program.q, program.A, lower, program.b, settings)
         solver.solve()
-        t2 = perf_counter()
-        sol = _solution(program, solver, t2 - t1)
-        return _with_build(sol, (t1 - t0) + (perf_counter() - t2))
+        return _solution(program, solver, t0, perf_counter() - t1)
 
-    def prepare(self, program, options):
+    def prepare(self, program: ConicProgram, options: dict[str, Any]) -> OSQPPrepared:
+        """An `OSQPPrepared` keeping one OSQP solver for `program`."""
         return OSQPPrepared(self, program, options)
 
 
@@ -190,7 +196,7 @@ class OSQPPrepared(PreparedSolver):
 
     reuses = True
 
-    def __init__(self, backend, program, options):
+    def __init__(self, backend: Backend, program: ConicProgram, options: dict[str, Any]):
         super().__init__(backend, program, options)
         self._settings = _settings(options)
         self._eq = _eq_mask(program)
@@ -201,7 +207,7 @@ class OSQPPrepared(PreparedSolver):
         P = p.P_triu if p.P is not None else _empty_p(p.n)
         return _setup(P, p.q, p.A, _lower(p.b, self._eq), p.b, self._settings)
 
-    def solve(self, q=None, A=None, b=None, P=None):
+    def _solve(self, q, A, b, P):
         t0 = perf_counter()
         vec, mat, new = {}, {}, self.program
         if q is not None or A is not None or b is not None or P is not None:
@@ -227,10 +233,9 @@ class OSQPPrepared(PreparedSolver):
             if self._restart:
                 self._solver.warm_start(np.zeros(new.n), np.zeros(new.m))
         self._solver.solve()
-        t2 = perf_counter()
-        sol = _solution(self.program, self._solver, t2 - t1)
+        sol = _solution(self.program, self._solver, t0, perf_counter() - t1)
         self._restart = not sol.status.is_optimal
-        return _with_build(sol, (t1 - t0) + (perf_counter() - t2))
+        return sol
 
     def _update(self, vec, mat):
         """Vector, then matrix updates; on failure the solver is rebuilt at the next solve."""

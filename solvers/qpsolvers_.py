@@ -26,15 +26,23 @@ from __future__ import annotations
 
 import threading
 import warnings
+from time import perf_counter
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
 
-from .backend import (Backend, farkas_certificate, finite_or_none, objective_of, perf_counter,
-                      unbounded_ray)
-from .errors import SolverError
+from .backend import (
+    Answer,
+    Backend,
+    farkas_certificate,
+    finite_or_none,
+    objective_of,
+    unbounded_ray,
+)
+from .conic import ConicProgram, ProgramClass
+from .errors import InputError, SolverError
 from .options import native_options
-from .program import ProgramClass
 from .solution import Solution, Status
 
 #: solvers whose qpsolvers interface requires P positive definite (by their
@@ -42,7 +50,7 @@ from .solution import Solution, Status
 _NEEDS_PD = frozenset({"quadprog", "ecos", "pyqpmad", "nppro"})
 
 #: solvers that fail on LPs (P = 0) though they handle a singular P: ProxQP
-#: declared 13 of 20 small feasible random LPs infeasible (through cvxpy too)
+#: declares many small feasible random LPs infeasible (through cvxpy too)
 _NO_LP = frozenset({"proxqp"})
 
 #: solvers whose failures qpsolvers reports without any status
@@ -54,8 +62,8 @@ _NO_VERBOSE = frozenset({"daqp", "quadprog"})
 #: defaults that differ from the solver's own, each kept when the user sets it:
 #: OSQP's as in the direct backend (1e-3 and no polishing are far from the
 #: optimum); DAQP's proximal-point tolerance (its default leaves LP duals
-#: ~1e-6 off); ProxQP's gap check (without it ProxQP stopped 1e-3 from the
-#: optimum of a 3-variable QP)
+#: visibly off); ProxQP's gap check (without it ProxQP can stop far from the
+#: optimum even of a 3-variable QP)
 _DEFAULTS = {
     "osqp": (("eps_abs", 1e-6), ("eps_rel", 1e-6), ("polishing", True)),
     "daqp": (("eta_prox", 1e-12),),
@@ -164,14 +172,14 @@ def _check_settings(backend, settings):
                 checker.resetOptions()
 
 
-def installed():
+def installed() -> list[str]:
     """The solvers qpsolvers can call, lower case."""
     import qpsolvers
 
     return list(qpsolvers.available_solvers)
 
 
-def make(name):
+def make(name: str) -> QpsolversBackend:
     """The backend ``qpsolvers:NAME``; SolverError when qpsolvers lacks it."""
     key = str(name).lower()
     have = installed()
@@ -209,7 +217,7 @@ def _native_status(solver, extras):
             return Status.UNKNOWN
     elif solver in ("piqp", "proxqp"):
         info = extras.get("info")
-        raw = getattr(getattr(info, "status", None), "name", None)
+        raw = info.status.name if info is not None else None
     else:
         return None
     if raw is None:
@@ -253,7 +261,7 @@ def _kkt_ok(program, layout, x, y, eps):
 class QpsolversBackend(Backend):
     """One qpsolvers solver: LP and QP, or QP only when it needs P definite or fails on LPs."""
 
-    def __init__(self, solver):
+    def __init__(self, solver: str):
         import qpsolvers
 
         self.solver = solver
@@ -278,7 +286,7 @@ class QpsolversBackend(Backend):
         tol = options.get("tol")
         verbose = bool(options.pop("verbose", False) or False)
         if verbose and self.solver in _NO_VERBOSE:
-            raise ValueError(f"option 'verbose' has no equivalent for solver {self.solver!r} "
+            raise InputError(f"option 'verbose' has no equivalent for solver {self.solver!r} "
                              "(it prints nothing through qpsolvers)")
         settings = native_options(self.solver, options)
         for key, value in _DEFAULTS.get(self.solver, ()):
@@ -299,7 +307,8 @@ class QpsolversBackend(Backend):
                                   self.name) from exc
         return result, caught
 
-    def solve(self, program, options):
+    def solve(self, program: ConicProgram, options: dict[str, Any]) -> Solution:
+        """One qpsolvers call on `program` (more when the status needs settling)."""
         t0 = perf_counter()
         if program.kind not in self.classes:
             self.check_class(program)
@@ -309,24 +318,22 @@ class QpsolversBackend(Backend):
         problem = layout.problem(program)
         t1 = perf_counter()
         result, caught = self._call(problem, verbose, settings)
-        t2 = perf_counter()
-        sol = self._solution(program, result, layout, tol, caught)
-        if self.solver in _NO_STATUS and (sol.status is Status.UNKNOWN or (
-                sol.status is Status.OPTIMAL_INACCURATE and result.found)):
+        solve_time = perf_counter() - t1
+        answer = self._answer(program, result, layout, tol, caught)
+        if self.solver in _NO_STATUS and (answer.status is Status.UNKNOWN or (
+                answer.status is Status.OPTIMAL_INACCURATE and result.found)):
             t3 = perf_counter()
-            settled = self._settle(program, layout, sol, options)
-            if sol.status is Status.UNKNOWN or settled.status is Status.UNBOUNDED:
-                sol = settled
-            t2 += perf_counter() - t3
-        object.__setattr__(sol, "solve_time", t2 - t1)
-        object.__setattr__(sol, "build_time", (perf_counter() - t0) - (t2 - t1))
-        return sol
+            settled = self._settle(program, layout, answer, options)
+            if answer.status is Status.UNKNOWN or settled.status is Status.UNBOUNDED:
+                answer = settled
+            solve_time += perf_counter() - t3
+        return answer.solution(self.name, t0, solve_time)
 
     def _settle(self, program, layout, sol, options):
         """The status of a failed solve by a solver that reports none (daqp, highs).
 
         Also run when such a solver calls a program optimal that fails the KKT
-        check: HiGHS's QP solver calls unbounded QPs optimal at |x| ~ 1e7.
+        check: HiGHS's QP solver can call an unbounded QP optimal, at a huge x.
 
         A zero-cost solve decides feasibility (failure: INFEASIBLE); a feasible
         program is UNBOUNDED when min qᵀd over the recession directions
@@ -341,9 +348,8 @@ class QpsolversBackend(Backend):
         found, _ = self._call(feasible, False, defaults)
         extras = dict(sol.extras, first_found=sol.extras.get("found"))
         if not found.found:
-            return Solution(status=Status.INFEASIBLE, x=None, y=None, objective=np.inf,
-                            backend=self.name, iterations=sol.iterations,
-                            extras=dict(extras, settled="the zero-cost program is infeasible"))
+            return Answer(Status.INFEASIBLE, None, None, np.inf, sol.iterations,
+                          dict(extras, settled="the zero-cost program is infeasible"))
         G = layout.G
         A_eq = layout.A_eq
         if program.P is not None:
@@ -359,15 +365,13 @@ class QpsolversBackend(Backend):
         d = finite_or_none(ray.x, n) if ray.found else None
         d = unbounded_ray(program, d) if d is not None and program.q @ d < -1e-9 else None
         if d is not None:
-            return Solution(status=Status.UNBOUNDED, x=d, y=None, objective=-np.inf,
-                            backend=self.name, iterations=sol.iterations,
-                            extras=dict(extras, settled="feasible, with a ray of descent"))
+            return Answer(Status.UNBOUNDED, d, None, -np.inf, sol.iterations,
+                          dict(extras, settled="feasible, with a ray of descent"))
         status = (Status.ITERATION_LIMIT if options.get("max_iter") is not None
                   else Status.TIME_LIMIT if options.get("time_limit") is not None
                   else Status.UNKNOWN)
-        return Solution(status=status, x=None, y=None, objective=float("nan"),
-                        backend=self.name, iterations=sol.iterations,
-                        extras=dict(extras, settled="feasible and bounded"))
+        return Answer(status, None, None, float("nan"), sol.iterations,
+                      dict(extras, settled="feasible and bounded"))
 
     def _duals(self, program, result, layout, cert=False):
         extras = result.extras or {}
@@ -395,7 +399,8 @@ class QpsolversBackend(Backend):
         out[~ineq] = y
         return out
 
-    def _solution(self, program, result, layout, tol, caught):
+    def _answer(self, program, result, layout, tol, caught):
+        """The Answer for qpsolvers' `result` (status read or inferred, then checked)."""
         extras = result.extras or {}
         found = bool(result.found)
         status = _native_status(self.solver, extras)
@@ -432,8 +437,7 @@ class QpsolversBackend(Backend):
             out["status"] = str(extras.get("status", getattr(extras.get("info"), "status", "")))
         if caught:
             out["warnings"] = [str(w.message) for w in caught]
-        return Solution(status=status, x=x, y=y, objective=objective, backend=self.name,
-                        iterations=_iterations(extras), extras=out)
+        return Answer(status, x, y, objective, _iterations(extras), out)
 
 
 class _Layout:

@@ -2,8 +2,8 @@
 `scipy.optimize.milp` for MILP.
 
 Needs nothing beyond SciPy, at the price of SciPy's per-call overhead
-(about 1–3 ms, mostly input checking); prefer the ``highs`` backend when
-highspy is installed. SciPy's HiGHS cannot keep a model between calls, so
+(mostly input checking, more than the solve on small programs); prefer
+the ``highs`` backend when highspy is installed. SciPy's HiGHS cannot keep a model between calls, so
 `prepare` re-solves from scratch.
 
 Conventions of this backend:
@@ -30,15 +30,17 @@ Conventions of this backend:
 from __future__ import annotations
 
 import warnings
+from time import perf_counter
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
 from scipy.optimize import Bounds, LinearConstraint, OptimizeWarning, linprog, milp
 
-from .backend import Backend, empty_program_answer, perf_counter
+from .backend import Backend, build_time, empty_program_answer
+from .conic import ConicProgram, ProgramClass
 from .errors import SolverError
 from .options import native_options
-from .program import ProgramClass
 from .solution import Solution, Status
 
 # HiGHS model status codes, as SciPy quotes them in its message
@@ -148,15 +150,18 @@ def _empty_solution(program, t0):
     if program.integer is not None:
         y = None
     return Solution(status=status, x=x, y=y, objective=0.0 if x is not None else np.inf,
-                    backend="scipy", build_time=perf_counter() - t0, iterations=0,
+                    backend="scipy", build_time=build_time(t0, 0.0), iterations=0,
                     extras={"status": "empty program (no variables)"})
 
 
 class ScipyBackend(Backend):
+    """SciPy's HiGHS: `scipy.optimize.linprog` for LP, `scipy.optimize.milp` for MILP."""
+
     name = "scipy"
     classes = frozenset({ProgramClass.LP, ProgramClass.MILP})
 
-    def solve(self, program, options):
+    def solve(self, program: ConicProgram, options: dict[str, Any]) -> Solution:
+        """One linprog or milp call on `program` (two when the status needs settling)."""
         t0 = perf_counter()
         if program.n == 0:
             return _empty_solution(program, t0)
@@ -183,14 +188,14 @@ class ScipyBackend(Backend):
             x = np.asarray(res.x, dtype=float)
         if status is Status.OPTIMAL and res.ineqlin.marginals is not None:
             y = _duals(program, zero, res.ineqlin.marginals, res.eqlin.marginals)
-        sol = Solution(
+        solve_time = (t2 - t1) + extra
+        extras = {"status": res.message, "scipy_status": int(res.status),
+                  "objective": res.fun, "crossover_iterations": res.get("crossover_nit")}
+        return Solution(
             status=status, x=x, y=y, objective=_objective(status, x, res.fun), backend="scipy",
-            build_time=(t1 - t0) + (perf_counter() - t2) - extra, solve_time=(t2 - t1) + extra,
-            iterations=int(res.nit),
-            extras={"status": res.message, "scipy_status": int(res.status),
-                    "objective": res.fun, "crossover_iterations": res.get("crossover_nit")},
+            build_time=build_time(t0, solve_time), solve_time=solve_time,
+            iterations=int(res.nit), extras=extras,
         )
-        return sol
 
     def _milp(self, program, options, t0):
         native = native_options("scipy_milp", options)
@@ -216,15 +221,16 @@ class ScipyBackend(Backend):
         if res.x is not None and status in (Status.OPTIMAL, Status.TIME_LIMIT,
                                             Status.ITERATION_LIMIT, Status.INTERRUPTED):
             x = np.asarray(res.x, dtype=float)
+        solve_time = (t2 - t1) + extra
+        extras = {"status": res.message, "scipy_status": int(res.status),
+                  "objective": res.fun, "mip_gap": res.mip_gap,
+                  "mip_dual_bound": res.mip_dual_bound, "mip_nodes": res.mip_node_count,
+                  "optimal": res.status == 0}
         return Solution(
             status=status, x=x, y=None, objective=_objective(status, x, res.fun),
-            backend="scipy",
-            build_time=(t1 - t0) + (perf_counter() - t2) - extra, solve_time=(t2 - t1) + extra,
+            backend="scipy", build_time=build_time(t0, solve_time), solve_time=solve_time,
             iterations=None if res.mip_node_count is None else int(res.mip_node_count),
-            extras={"status": res.message, "scipy_status": int(res.status),
-                    "objective": res.fun, "mip_gap": res.mip_gap,
-                    "mip_dual_bound": res.mip_dual_bound, "mip_nodes": res.mip_node_count,
-                    "optimal": res.status == 0},
+            extras=extras,
         )
 
     @staticmethod

@@ -10,7 +10,7 @@ certificate is a ray x with ``qᵀx = −1`` (``extras["s"]`` holds the slack).
 Defaults that differ from SCS's own: ``eps_abs = eps_rel = 1e-7`` (SCS's
 1e-4 is too loose for this toolkit; each is kept when the user gives it or
 ``tol``), ``linear_solver = "qdldl"`` (SCS's "auto" picks MKL Pardiso when
-present, about twice as slow on small programs) and ``verbose = False``.
+present, slower on small programs) and ``verbose = False``.
 
 SCS's ``*_inaccurate`` answers are unchecked best guesses made when it hits
 ``max_iters`` or ``time_limit_secs``; they are reported as ITERATION_LIMIT or
@@ -20,14 +20,17 @@ TIME_LIMIT (with the iterate as x, y), SCS's guess being in
 
 from __future__ import annotations
 
+from time import perf_counter
+from typing import Any
+
 import numpy as np
 import scipy.sparse as sp
 import scs
 
-from .backend import Backend, PreparedSolver, finite_or_none, perf_counter
+from .backend import Backend, PreparedSolver, build_time, finite_or_none
+from .conic import ConicProgram, NonNeg, ProgramClass, Zero
 from .errors import SolverError
 from .options import native_options
-from .program import NonNeg, ProgramClass, Zero
 from .solution import Solution, Status
 
 _STATUS = {
@@ -42,7 +45,8 @@ _STATUS = {
     scs.SIGINT: Status.INTERRUPTED,
     scs.UNFINISHED: Status.UNKNOWN,
 }
-_INACCURATE = frozenset({scs.SOLVED_INACCURATE, scs.INFEASIBLE_INACCURATE, scs.UNBOUNDED_INACCURATE})
+_INACCURATE = frozenset({scs.SOLVED_INACCURATE, scs.INFEASIBLE_INACCURATE,
+                         scs.UNBOUNDED_INACCURATE})
 _DEFAULTS = (("verbose", False), ("eps_abs", 1e-7), ("eps_rel", 1e-7), ("linear_solver", "qdldl"))
 
 
@@ -143,7 +147,8 @@ def _status(info):
     return _STATUS.get(code, Status.UNKNOWN)
 
 
-def _solution(program, layout, result, solve_time):
+def _solution(program, layout, result, started, solve_time):
+    """The Solution of SCS's `result`, timed from `started` (solver calls: `solve_time`)."""
     info = result["info"]
     status = _status(info)
     x = finite_or_none(result["x"], program.n)
@@ -154,38 +159,37 @@ def _solution(program, layout, result, solve_time):
         y, objective = None, -np.inf
     else:
         objective = float(info["pobj"]) if x is not None else float("nan")
+    extras = {"status": info["status"], "status_val": info["status_val"],
+              "solver_time": 1e-3 * info["solve_time"], "setup_time": 1e-3 * info["setup_time"],
+              "res_pri": info["res_pri"], "res_dual": info["res_dual"], "gap": info["gap"],
+              "pobj": info["pobj"], "dobj": info["dobj"],
+              "s": layout.unpermute(result["s"])}
     return Solution(
         status=status, x=x, y=y, objective=objective, backend="scs",
-        solve_time=solve_time, iterations=int(info["iter"]),
-        extras={"status": info["status"], "status_val": info["status_val"],
-                "solver_time": 1e-3 * info["solve_time"], "setup_time": 1e-3 * info["setup_time"],
-                "res_pri": info["res_pri"], "res_dual": info["res_dual"], "gap": info["gap"],
-                "pobj": info["pobj"], "dobj": info["dobj"],
-                "s": layout.unpermute(result["s"])},
+        build_time=build_time(started, solve_time), solve_time=solve_time,
+        iterations=int(info["iter"]), extras=extras,
     )
 
 
-def _with_build(sol, build_time):
-    object.__setattr__(sol, "build_time", build_time)
-    return sol
-
-
 class SCSBackend(Backend):
+    """SCS's splitting conic solver: LP, QP, SOCP and QP+SOC."""
+
     name = "scs"
     classes = frozenset({ProgramClass.LP, ProgramClass.QP, ProgramClass.SOCP, ProgramClass.QPSOC})
+    reuses = True
 
-    def solve(self, program, options):
+    def solve(self, program: ConicProgram, options: dict[str, Any]) -> Solution:
+        """One SCS solve of `program` (SolverError for a program without rows)."""
         t0 = perf_counter()
         settings = _settings(options)
         layout = _Layout(program)
         data = layout.data(program)
         t1 = perf_counter()
         result = _run(_new_scs(data, layout.cone, settings), warm_start=False)
-        t2 = perf_counter()
-        sol = _solution(program, layout, result, t2 - t1)
-        return _with_build(sol, (t1 - t0) + (perf_counter() - t2))
+        return _solution(program, layout, result, t0, perf_counter() - t1)
 
-    def prepare(self, program, options):
+    def prepare(self, program: ConicProgram, options: dict[str, Any]) -> SCSPrepared:
+        """An `SCSPrepared` keeping one SCS workspace for `program`."""
         return SCSPrepared(self, program, options)
 
 
@@ -200,14 +204,14 @@ class SCSPrepared(PreparedSolver):
 
     reuses = True
 
-    def __init__(self, backend, program, options):
+    def __init__(self, backend: Backend, program: ConicProgram, options: dict[str, Any]):
         super().__init__(backend, program, options)
         self._settings = _settings(options)
         self._layout = _Layout(program)
         self._solver = _new_scs(self._layout.data(program), self._layout.cone, self._settings)
         self._last = None
 
-    def solve(self, q=None, A=None, b=None, P=None):
+    def _solve(self, q, A, b, P):
         t0 = perf_counter()
         layout, new, last = self._layout, self.program, self._last
         new_b = new_c = data = None
@@ -234,10 +238,9 @@ class SCSPrepared(PreparedSolver):
                     raise SolverError(f"SCS update failed: {exc}", "scs") from exc
                 self.program = new
             result = _run(self._solver, warm_start=last is not None)
-        t2 = perf_counter()
-        sol = _solution(self.program, layout, result, t2 - t1)
+        sol = _solution(self.program, layout, result, t0, perf_counter() - t1)
         self._last = result if sol.status.is_optimal else None
-        return _with_build(sol, (t1 - t0) + (perf_counter() - t2))
+        return sol
 
 
 BACKEND = SCSBackend()

@@ -27,26 +27,28 @@ class Status(str, enum.Enum):
     INTERRUPTED = "interrupted"
     UNKNOWN = "unknown"
 
-    def __str__(self):
+    def __str__(self) -> str:
         return self.value
 
     @property
-    def is_optimal(self):
+    def is_optimal(self) -> bool:
         """True for OPTIMAL and OPTIMAL_INACCURATE."""
         return self in (Status.OPTIMAL, Status.OPTIMAL_INACCURATE)
 
     @property
-    def is_infeasible(self):
+    def is_infeasible(self) -> bool:
+        """True for INFEASIBLE and INFEASIBLE_INACCURATE."""
         return self in (Status.INFEASIBLE, Status.INFEASIBLE_INACCURATE)
 
     @property
-    def is_unbounded(self):
+    def is_unbounded(self) -> bool:
+        """True for UNBOUNDED and UNBOUNDED_INACCURATE."""
         return self in (Status.UNBOUNDED, Status.UNBOUNDED_INACCURATE)
 
 
 @dataclass(frozen=True, repr=False)
 class Solution:
-    """The answer of one backend to one `ConicProgram`.
+    """The answer of one backend to one `ConicProgram` (frozen: built once, timings included).
 
     Attributes
     ----------
@@ -82,11 +84,11 @@ class Solution:
     extras: dict = field(default_factory=dict)
 
     @property
-    def ok(self):
+    def ok(self) -> bool:
         """True when the status is OPTIMAL or OPTIMAL_INACCURATE."""
         return self.status.is_optimal
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return (
             f"Solution({self.status}, objective={self.objective:.6g}, backend={self.backend!r}, "
             f"build={self.build_time * 1e6:.0f}µs, solve={self.solve_time * 1e6:.0f}µs, "

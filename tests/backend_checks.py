@@ -6,10 +6,11 @@ import re
 import numpy as np
 import pytest
 
-import problems as pb
 import solvers
 from solvers import ProgramClass, SolverError
-from solvers.program import cone_violation
+from solvers.conic import cone_violation
+
+import problems as pb
 
 
 def _installed():
@@ -99,7 +100,7 @@ def _declared(name, exc):
     return any(s == solver and re.search(p, str(exc)) for s, p in DECLARED)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _outcome(name, case_name):
     try:
         return solvers.solve(pb.BY_NAME[case_name].program, name), None

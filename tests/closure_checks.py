@@ -2,7 +2,7 @@
 
 Nothing here calls the code under test to decide anything: wrenches are
 rebuilt from the raw points and normals, cones are sampled from their
-definitions in DESIGN.md, and certificates are re-checked from first
+definitions in docs/conventions.md, and certificates are re-checked from first
 principles. (The only library call is `ContactSet.tangent_frame`, used to
 rebuild the m inscribed edges of a polyhedral cone, whose orientation is a
 convention of the library; the frame itself is tested in test_contacts.py.)
@@ -44,7 +44,7 @@ def own_frame(n):
 
 
 def sampled_generators(contacts, i, cone, samples=360):
-    """(forces, moments) of generators of contact i's cone, from DESIGN.md's definitions.
+    """(forces, moments) of generators of contact i's cone, from docs/conventions.md's definitions.
 
     Exact cones are sampled densely (`samples` rays on the boundary); polyhedral
     cones give exactly their m inscribed edges (in the library's tangent frame).

@@ -33,7 +33,7 @@ def closed_sphere_grasps(n, k=4, mu=0.5):
 
 
 def hand_reference(cs):
-    """c = mean of the points, ρ = largest distance to it (DESIGN.md)."""
+    """c = mean of the points, ρ = largest distance to it (docs/conventions.md)."""
     c = cs.points.mean(axis=0)
     rho = float(np.linalg.norm(cs.points - c, axis=1).max())
     return c, rho

@@ -6,7 +6,6 @@ from solvers import SOC, ConicProgram, NonNeg, Status, Zero
 
 from cases import Case
 
-
 # ---------------------------------------------------------------------------
 # Random programs with a planted primal-dual optimum
 # ---------------------------------------------------------------------------

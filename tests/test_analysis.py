@@ -2,7 +2,7 @@
 
 Every expected value is derived by hand in the comment beside it. Every
 answer's certificate is re-checked here, independently of the library
-(tests/closure_checks.py rebuilds wrenches and cones from DESIGN.md).
+(tests/closure_checks.py rebuilds wrenches and cones from docs/conventions.md).
 """
 
 import dataclasses
@@ -119,7 +119,7 @@ def test_rectangle_four_misplaced_is_not_closed(make):
 @pytest.mark.parametrize("count", range(1, 13))
 def test_frictionless_disc_never_closes(count):
     # Every normal passes through the centre: no torque about it, rank ≤ 2.
-    cs = examples.disc(count, radius=1.5)
+    cs = examples.disc_normals(count, radius=1.5)
     res = force_closure(cs)
     assert not res.closed and res.rank <= 2
     assert_unresisted_certificate(res, cs)
@@ -143,7 +143,7 @@ def test_frictionless_disc_certificate_is_pure_torque(seed):
 def test_evenly_spaced_disc_certificate_is_pure_torque_by_default():
     # Evenly spaced: the mean of the points is the centre, so the default c is too.
     for count in range(3, 13):
-        cs = examples.disc(count)
+        cs = examples.disc_normals(count)
         u = assert_unresisted_certificate(force_closure(cs), cs)
         assert np.allclose(np.abs(u), [0, 0, 1], atol=1e-9)
 
@@ -301,7 +301,7 @@ def test_result_fields_and_repr():
 
 def test_nullspace_and_rank_paths_name_their_backend():
     assert force_closure(examples.rectangle_four(True)).backend == "nullspace"
-    res = force_closure(examples.disc(5))
+    res = force_closure(examples.disc_normals(5))
     assert res.backend == "rank" and np.isnan(res.margin)
 
 
@@ -366,8 +366,8 @@ def _corrupting_pool(monkeypatch, bad):
     """Make the pooled (reused-solver) path of force_closure answer badly too."""
     real = analysis._pooled_margin
 
-    def fake(W, basis, name, options, values=None):
-        sol = real(W, basis, name, options, values)
+    def fake(W, basis, name, options):
+        sol = real(W, basis, name, options)
         return _bad_answer(W.shape[1] + 1, sol.backend) if sol and sol.backend in bad else sol
     monkeypatch.setattr(analysis, "_pooled_margin", fake)
 
@@ -457,9 +457,9 @@ def test_unknown_backend_names_installed_ones():
 
 
 @pytest.mark.parametrize("make", [lambda: examples.rectangle_four(True),   # null-space path
-                                  lambda: examples.disc(4)])               # rank path
+                                  lambda: examples.disc_normals(4)])               # rank path
 def test_unknown_backend_is_rejected_on_the_solver_free_paths(make):
-    # DESIGN.md: an unknown backend is bad input (SolverError naming the installed
+    # docs/conventions.md: an unknown backend is bad input (SolverError naming the installed
     # ones), whichever path would have answered; a typo must not pass silently
     # just because this grasp needed no solver.
     with pytest.raises(SolverError, match="installed"):

@@ -2,7 +2,7 @@
 
 Every expected value is derived by hand in the comment beside it. Every
 answer's certificate is re-checked here, independently of the library
-(tests/closure_checks.py rebuilds wrenches and cones from DESIGN.md).
+(tests/closure_checks.py rebuilds wrenches and cones from docs/conventions.md).
 """
 
 import dataclasses
@@ -187,7 +187,7 @@ def test_infeasible_certificate_is_in_the_units_of_the_load():
     # (In the library's scaled wrench space, torque/ρ with ρ = √3, the direction is
     # (0, 1/√3, 1) normalised, whose product with the load as passed is
     # (1/√3 − 0.8)/‖·‖ < 0: a user checking uᵀw > 0 would be misled.)
-    cs = examples.disc(3)
+    cs = examples.disc_normals(3)
     w = np.array([0.0, 1.0, -0.8])
     res = equilibrium(cs, w, center=[1.0, 0.0])
     assert not res.feasible
@@ -197,7 +197,7 @@ def test_infeasible_certificate_is_in_the_units_of_the_load():
 
 
 def test_torque_scale_does_not_change_equilibrium_forces():
-    # DESIGN.md: ρ does not change the forces (derived case above: (±2, 1)).
+    # docs/conventions.md: ρ does not change the forces (derived case above: (±2, 1)).
     cs = antipodal(0.5, center=(0.3, 0.2))
     w = np.array([0.0, -2.0, 0.0])
     for scale in (None, 0.1, 5.0, 100.0):

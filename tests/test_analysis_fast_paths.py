@@ -2,7 +2,7 @@
 
 Every expected value is derived by hand in the comment beside it. Every
 answer's certificate is re-checked here, independently of the library
-(tests/closure_checks.py rebuilds wrenches and cones from DESIGN.md).
+(tests/closure_checks.py rebuilds wrenches and cones from docs/conventions.md).
 """
 
 import numpy as np
@@ -69,7 +69,7 @@ def test_nullspace_fast_path_agrees_with_program(d, k, friction, seeds):
 def test_rank_from_the_gram_matrix_agrees_with_the_svd():
     # well-conditioned W take the Gram-matrix path, ill-conditioned ones the SVD;
     # both must give the SVD's rank and smallest singular value
-    from closure.analysis import _rank
+    from closure.rank import wrench_rank as _rank
 
     rng = np.random.default_rng(7)
     for scale in (1.0, 1e-2, 1e-4, 1e-8, 0.0):

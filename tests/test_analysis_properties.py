@@ -2,7 +2,7 @@
 
 Every expected value is derived by hand in the comment beside it. Every
 answer's certificate is re-checked here, independently of the library
-(tests/closure_checks.py rebuilds wrenches and cones from DESIGN.md).
+(tests/closure_checks.py rebuilds wrenches and cones from docs/conventions.md).
 """
 
 import numpy as np

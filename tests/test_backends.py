@@ -20,14 +20,32 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import problems as pb
 import solvers
 from solvers import ProgramClass, SolverError, Status
 
-from backend_checks import (tol, xtol, scale, _declared, _outcome, solved, solve_or_skip, pairs,
-                            capable, tiny, own_objective, check_optimum, check_duals, check_farkas,
-                            check_ray, BACKENDS, NAMES, CONTINUOUS, INTEGER, TOL)
-
+import problems as pb
+from backend_checks import (
+    BACKENDS,
+    CONTINUOUS,
+    INTEGER,
+    NAMES,
+    TOL,
+    _declared,
+    _outcome,
+    capable,
+    check_duals,
+    check_farkas,
+    check_optimum,
+    check_ray,
+    own_objective,
+    pairs,
+    scale,
+    solve_or_skip,
+    solved,
+    tiny,
+    tol,
+    xtol,
+)
 
 # =========================================================== The suite, backend by backend
 

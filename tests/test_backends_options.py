@@ -9,12 +9,11 @@ import functools
 
 import pytest
 
-import problems as pb
 import solvers
 from solvers import ProgramClass, SolverError, Status
 
-from backend_checks import solver_of, solved, tiny, check_optimum, BACKENDS, NAMES
-
+import problems as pb
+from backend_checks import BACKENDS, NAMES, check_optimum, solved, solver_of, tiny
 
 # ================================================================================= Options
 
@@ -67,7 +66,7 @@ solvers.solve(problems.BY_NAME[{case!r}].program, {name!r})
 """
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _first_use_outputs():
     """Output of each backend's first solve in a fresh process (banners print only once)."""
     import os

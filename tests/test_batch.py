@@ -270,7 +270,7 @@ def test_grasp_that_cannot_be_pickled_fails_alone(grasps, reference, pool):
     # its grasps are retried one per task, so only the guilty one is reported
     bad = list(grasps[:20])
     g = grasps[5]
-    bad[5] = Unpicklable._from_arrays(g.points, g.normals, g.friction, g.torsion, g.model)
+    bad[5] = Unpicklable._from_arrays(g.points, g.normals, g.friction, g.torsion, g.model_codes)
     rows = run(bad, executor=pool, chunksize=8)
     assert_rows_match(rows, reference[:20], METRICS, skip={5})
     assert "cannot be pickled" in rows[5]["error"]
@@ -408,25 +408,25 @@ def test_packed_chunk_round_trip():
     # what travels for a chunk of ContactSets: concatenated arrays, rebuilt read-only
     gs = random_grasps(3) + [ContactSet(np.eye(3), -np.eye(3), friction=[0.1, 0.2, 0.3],
                                         model="soft", torsion=0.05, center=[0, 0, 0.1], scale=2.0)]
-    packed = batch.workers._pack(gs)
+    packed = batch.workers.pack_chunk(gs)
     assert isinstance(packed, tuple)
-    back = batch.workers._unpack(pickle.loads(pickle.dumps(packed)))
+    back = batch.workers.unpack_chunk(pickle.loads(pickle.dumps(packed)))
     assert len(back) == 4
     for a, b in zip(gs, back):
-        for attr in ("points", "normals", "friction", "torsion", "model"):
+        for attr in ("points", "normals", "friction", "torsion", "model_codes"):
             np.testing.assert_array_equal(getattr(a, attr), getattr(b, attr))
             assert not getattr(b, attr).flags.writeable
         assert a.scale == b.scale
         assert (a.center is None and b.center is None) or np.array_equal(a.center, b.center)
-    assert batch.workers._pack(gs + ["x"])[-1] == "x"          # not all ContactSets: sent as is
-    assert batch.workers._pack(gs + planar_grasps(1))[-1].dim == 2
+    assert batch.workers.pack_chunk(gs + ["x"])[-1] == "x"          # not all ContactSets: sent as is
+    assert batch.workers.pack_chunk(gs + planar_grasps(1))[-1].dim == 2
 
 
 def test_contact_set_pickles():
     # ContactSet has __slots__; it must survive pickling for executors that send objects
     g = ContactSet(np.eye(3), -np.eye(3), friction=0.4, center=[0, 0, 0], scale=1.5)
     h = pickle.loads(pickle.dumps(g))
-    for attr in ("points", "normals", "friction", "torsion", "model", "center"):
+    for attr in ("points", "normals", "friction", "torsion", "model_codes", "center"):
         np.testing.assert_array_equal(getattr(g, attr), getattr(h, attr))
     assert h.scale == 1.5
 
@@ -495,6 +495,6 @@ def test_forkserver_workers_start_with_the_compiled_kernel():
 
     if not kernels.enabled() or "forkserver" not in __import__("multiprocessing").get_all_start_methods():
         pytest.skip("needs numba and the forkserver start method")
-    assert "closure.batch.warm_kernels" in batch.workers._preload_modules()
+    assert "closure.batch.warm_kernels" in batch.workers.preload_modules()
     with process_pool(2, start_method="forkserver") as ex:
         assert ex.submit(kernel_loaded_before_any_grasp).result(timeout=120)

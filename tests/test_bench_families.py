@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from benchmarks.harness.families import FAMILIES, QUESTIONS
-from solvers.program import same_pattern
+from solvers.conic import same_pattern
 
 
 @pytest.mark.parametrize("name", sorted(FAMILIES))

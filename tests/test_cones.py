@@ -118,7 +118,7 @@ def test_polyhedral_edges_are_inscribed_and_evenly_spaced(m):
         E = b.forces[b.owner == i]
         assert E.shape == (m, 3)
         n = cs.normals[i]
-        # normal component 1 (DESIGN.md), tangential part of length exactly μ:
+        # normal component 1 (docs/conventions.md), tangential part of length exactly μ:
         # the edges lie on the boundary of the exact cone (inscribed).
         assert np.allclose(E @ n, 1.0)
         T = E - n

@@ -239,7 +239,7 @@ def test_points_1d_of_wrong_size():
 
 def test_ragged_points_name_the_argument():
     # A ragged list is a wrong shape too: the message must name `points`
-    # (DESIGN.md: never a bare numpy error from deep inside).
+    # (docs/conventions.md: never a bare numpy error from deep inside).
     with pytest.raises(ValueError, match="points"):
         ContactSet([[0.0, 0.0], [1.0]], GOOD_N)
 

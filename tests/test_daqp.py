@@ -8,10 +8,11 @@ the certificates it does and does not give.
 import numpy as np
 import pytest
 
-import problems as pb
 import solvers
 from solvers import SolverError, Status
 from solvers.backend import unbounded_ray
+
+import problems as pb
 
 pytest.importorskip("daqp")
 

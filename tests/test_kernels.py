@@ -2,7 +2,7 @@
 
 The kernel must give what the numpy functions give (`reference`,
 `cone_basis`, `basis_wrenches`, `margin_values`, the Gram eigenvalues), and
-what DESIGN.md defines, rebuilt here by hand (np.cross torques, the frame of
+what docs/conventions.md defines, rebuilt here by hand (np.cross torques, the frame of
 Duff et al., inscribed edges); `force_closure` must answer the same with the
 compiled path on and off.
 """
@@ -19,6 +19,7 @@ from hypothesis import strategies as st
 
 from closure import ContactSet, equilibrium, examples, force_closure, kernels
 from closure.cones import cone_basis
+from closure.grasp_arrays import GraspArrays
 from closure.programs import margin_values
 from closure.wrenches import basis_wrenches, reference
 
@@ -43,13 +44,21 @@ def numpy_path(cs, cone, center=None, scale=None):
     basis = cone_basis(cs, cone)
     W = basis_wrenches(cs, basis, c, rho)
     lam = np.linalg.eigvalsh(W @ W.T)
-    return c, rho, basis.forces, W, margin_values(W, basis), lam[0], lam[-1]
+    return GraspArrays(c, rho, basis, W, (lam[0], lam[-1]))
+
+
+def fields(g):
+    """The arrays of a GraspArrays, and the basis's structure, to compare paths."""
+    return (g.center, g.scale, g.basis.forces, g.W, g.gram[0], g.gram[1], g.basis.owner,
+            g.basis.normal, g.basis.n_nonneg, len(g.basis.soc_sizes))
 
 
 def assert_same(got, want, rtol=1e-12):
-    names = ("c", "rho", "forces", "W", "values", "lam_min", "lam_max")
-    for name, a, b in zip(names, got, want):
-        a, b = np.asarray(a), np.asarray(b)
+    assert isinstance(got, GraspArrays)
+    names = ("c", "rho", "forces", "W", "lam_min", "lam_max", "owner", "normal", "n_nonneg",
+             "soc_blocks")
+    for name, a, b in zip(names, fields(got), fields(want)):
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
         assert a.shape == b.shape, name
         scale = 1.0 + np.abs(b).max(initial=0.0)
         assert np.abs(a - b).max(initial=0.0) <= rtol * scale, name
@@ -86,13 +95,14 @@ def test_frame_branches_equal_numpy(normal, cone):
     assert_same(got, numpy_path(cs, cone))
 
 
-# ------------------------------------------------------------ against DESIGN.md by hand
+# ------------------------------------------------------------ against the conventions by hand
 @compiled
 def test_kernel_geometry_by_hand():
     cs = grasp(7, 5)
     k = len(cs)
-    c, rho, forces, W, values, low, high = kernels.hard_grasp(cs.points, cs.normals, cs.friction, 0)
-    # DESIGN.md: c = the mean of the points, ρ = the largest distance from it
+    g = kernels.hard_grasp(cs.points, cs.normals, cs.friction, 0)
+    c, rho, forces, W, (low, high) = g.center, g.scale, g.basis.forces, g.W, g.gram
+    # docs/conventions.md: c = the mean of the points, ρ = the largest distance from it
     assert np.allclose(c, cs.points.mean(axis=0), atol=1e-14)
     assert np.isclose(rho, np.linalg.norm(cs.points - c, axis=1).max(), rtol=1e-14)
     cols = forces.reshape(k, 3, 3)
@@ -106,8 +116,9 @@ def test_kernel_geometry_by_hand():
         for j in range(3):
             assert np.allclose(W[:, 3 * i + j], wrench_of(cs.points[i], cols[i, j], c, rho),
                                atol=1e-14)
-    # margin program nonzeros per column: the 6 wrench entries, the normal flag, −1;
-    # then a 1 for every normal column (k of them)
+    # the margin program's nonzeros come from its builder, on the kernel's W and basis:
+    # per column the 6 wrench entries, the normal flag, −1; then a 1 per normal column
+    values = margin_values(W, g.basis)
     per = values[:8 * 3 * k].reshape(3 * k, 8)
     assert np.array_equal(per[:, :6], W.T)
     assert np.array_equal(per[:, 6], np.tile([1.0, 0.0, 0.0], k))
@@ -122,8 +133,8 @@ def test_polyhedral_edges_by_hand():
     # edge j of contact i: n + μ(cos θ_j u + sin θ_j v), θ_j = 2πj/m, normal part 1, tangent μ
     cs = grasp(3, 3)
     m = 5
-    _, _, forces, _, _, _, _ = kernels.hard_grasp(cs.points, cs.normals, cs.friction, m)
-    _, _, exact, _, _, _, _ = kernels.hard_grasp(cs.points, cs.normals, cs.friction, 0)
+    forces = kernels.hard_grasp(cs.points, cs.normals, cs.friction, m).basis.forces
+    exact = kernels.hard_grasp(cs.points, cs.normals, cs.friction, 0).basis.forces
     theta = 2 * np.pi * np.arange(m) / m
     for i in range(3):
         n, mu = cs.normals[i], cs.friction[i]

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from scipy.spatial import ConvexHull
 
+from closure import programs, solving
 from closure import ContactSet, examples
 from closure import metrics as M
 
@@ -141,7 +142,7 @@ def test_task_resistance_retries_answers_that_fail_the_check(monkeypatch):
     cs = closed_sphere_grasps(1)[0]
     T = cross_polytope(6, 3, M.epsilon(cs).scale)
     ref = M.task_resistance(cs, T, cone=8, solver="clarabel")
-    monkeypatch.setitem(task._FAST_OPTIONS, "clarabel", {"max_iter": 1})
+    monkeypatch.setitem(solving.FAST_SETTINGS, "clarabel", {"max_iter": 1})
     got = M.task_resistance(cs, T, cone=8, solver="clarabel")
     assert np.allclose(got.details["per_vertex"], ref.details["per_vertex"], rtol=1e-9)
     lo, hi = got.details["bounds"]
@@ -171,7 +172,7 @@ def test_task_resistance_of_mixed_models_by_hull_and_row_helpers():
     # the one-vector cone_slacks and with the program max u·Wx, x ∈ K, Σ normal ≤ 1
     import solvers
     from closure.certificates import cone_slacks
-    from closure.metrics.base import _Grasp
+    from closure.metrics.base import MetricContext
     from closure.metrics.task import _row_slacks, _support
     from closure.programs import cone_list
 
@@ -182,7 +183,7 @@ def test_task_resistance_of_mixed_models_by_hull_and_row_helpers():
                     model=["frictionless", "hard", "soft", "hard", "soft"],
                     torsion=[0.0, 0.0, 0.1, 0.0, 0.2])
     for cone in ("exact", 6):
-        g = _Grasp(cs, cone)
+        g = MetricContext(cs, cone)
         basis, W = g.basis(cone)
         X = rng.normal(size=(4, W.shape[1]))
         assert np.allclose(_row_slacks(X, basis), [cone_slacks(x, basis) for x in X])
@@ -226,8 +227,10 @@ def test_polar_program_is_the_dual_of_the_gauge_program():
     # the SOC tails' signs flipped, are such weights x (W x = v, x ∈ K, Σ normal x = γ)
     import solvers
     from closure.certificates import cone_slacks
-    from closure.metrics.base import _Grasp
-    from closure.metrics.task import _gauge_program, _polar_program, _polar_weights
+    from closure.metrics.base import MetricContext
+    from closure.programs import gauge_program as _gauge_program
+    from closure.programs import polar_program as _polar_program
+    from closure.programs import polar_weights as _polar_weights
 
     rng = np.random.default_rng(8)
     p = rng.normal(size=(6, 3))
@@ -236,7 +239,7 @@ def test_polar_program_is_the_dual_of_the_gauge_program():
                     model=["frictionless", "hard", "soft", "hard", "soft", "hard"],
                     torsion=[0.0, 0.0, 0.1, 0.0, 0.2, 0.0])
     for cone in ("exact", 6):
-        basis, W = _Grasp(cs, cone).basis(cone)
+        basis, W = MetricContext(cs, cone).basis(cone)
         polar, gauge = _polar_program(W, basis), _gauge_program(W, basis)
         for v in rng.normal(size=(3, 6)):
             dual = solvers.solve(polar.with_data(q=-v), "clarabel")
@@ -261,9 +264,9 @@ def test_task_resistance_on_shared_solvers_and_of_open_grasps():
     T = cross_polytope(6, 3, 1.0)
     fresh = []
     for g in (a, b):  # each on a solver of its own
-        task._POLAR_POOL.clear()
+        solving.POLAR_POOL.clear()
         fresh.append(M.task_resistance(g, T, cone=8).details["per_vertex"])
-    task._POLAR_POOL.clear()
+    solving.POLAR_POOL.clear()
     again = [M.task_resistance(g, T, cone=8) for g in (a, b, a)]
     for got, ref in zip(again, [fresh[0], fresh[1], fresh[0]]):
         assert np.allclose(got.details["per_vertex"], ref, rtol=1e-9)
@@ -277,10 +280,10 @@ def test_task_resistance_on_shared_solvers_and_of_open_grasps():
     zero = got.details["per_vertex"] == 0.0
     assert zero[[3, 9]].all()  # ±(torque about the x axis) cannot be resisted at all
     import solvers
-    from closure.metrics.base import _Grasp
+    from closure.metrics.base import MetricContext
 
-    basis, W = _Grasp(open_grasp, 8).basis(8)
-    polar = task._polar_program(W, basis)
+    basis, W = MetricContext(open_grasp, 8).basis(8)
+    polar = programs.polar_program(W, basis)
     V = T / np.r_[np.ones(3), np.full(3, M.epsilon(open_grasp, cone=8).scale)]
     sols = [solvers.solve(polar.with_data(q=-v), "daqp") for v in V]
     t, _ = task._polar_answers(W, basis, V, sols)

@@ -1,4 +1,4 @@
-"""solvers.program: validation, classes, row bookkeeping, residuals, with_data, to_cvxpy."""
+"""solvers.conic: validation, classes, row bookkeeping, residuals, with_data, to_cvxpy."""
 
 from __future__ import annotations
 
@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-import problems as pb
 import solvers
 from solvers import SOC, ConicProgram, NonNeg, ProgramClass, Zero
-from solvers.program import cone_violation
+from solvers.conic import cone_violation, dense_vector
+
+import problems as pb
 
 
 def lp(**over):
@@ -305,6 +306,61 @@ def test_with_data_errors():
     assert qp.with_data(P=[[3.0, 0.0], [0.0, 0.0]]).P[0, 0] == 3.0
 
 
+def test_malformed_data_raise_input_error_a_value_error():
+    # the neutral program's own checks raise solvers.InputError, which is a ValueError
+    # (and which the registry and prepared solvers pass on unwrapped)
+    with pytest.raises(solvers.InputError, match=r"^q must be a 1-D array"):
+        lp(q=[[-1.0, -1.0]])
+    with pytest.raises(solvers.InputError, match=r"^q must have length 2"):
+        pb.LP_TWO.program.with_data(q=[1.0, 2.0, 3.0])
+    assert issubclass(solvers.InputError, ValueError)
+
+
+def test_non_numeric_new_data_name_the_argument():
+    p = pb.LP_TWO.program
+    with pytest.raises(ValueError, match=r"^q must be a 1-D array of numbers"):
+        p.with_data(q=["x", "y"])
+    with pytest.raises(ValueError, match=r"^A must be a matrix or the vector of its nonzeros"):
+        p.with_data(A=[[1.0, 2.0], [3.0]])  # ragged
+
+
+def test_dense_vector():
+    v = np.array([1.0, 2.0])
+    assert dense_vector(v, "v", 2) is v  # a float64 vector is taken as it is
+    np.testing.assert_array_equal(dense_vector([1, 2], "v"), [1.0, 2.0])
+    for bad, match in (([[1.0]], r"^v must be a 1-D array, got shape"),
+                       ([1.0], r"^v must have length 2, got 1"),
+                       ([np.inf, 1.0], r"^v must be finite"),
+                       (["a", "b"], r"^v must be a 1-D array of numbers")):
+        with pytest.raises(solvers.InputError, match=match):
+            dense_vector(bad, "v", 2)
+
+
+def test_from_trusted_builds_the_same_program_without_copies():
+    for c in (pb.LP_TWO, pb.QP_SIMPLEX, pb.SOCP_TWO_BLOCKS, pb.MILP_KNAPSACK):
+        p = c.program
+        t = ConicProgram.from_trusted(p.q, p.A, p.b, list(p.cones), p.P, p.integer)
+        assert t.q is p.q and t.A is p.A and t.b is p.b and t.P is p.P
+        assert t.cones == p.cones and isinstance(t.cones, tuple)
+        assert t.kind is p.kind and (t.n, t.m) == (p.n, p.m)
+        assert np.array_equal(t.row_kind, p.row_kind)
+        assert solvers.solve(t).objective == pytest.approx(c.objective, rel=1e-6, abs=1e-6)
+
+
+def test_program_module_is_a_deprecated_alias(monkeypatch):
+    import importlib
+    import sys
+
+    import solvers.conic as conic
+
+    monkeypatch.delitem(sys.modules, "solvers.program", raising=False)
+    with pytest.warns(DeprecationWarning, match=r"solvers\.conic"):
+        old = importlib.import_module("solvers.program")
+    for name in ("ConicProgram", "Zero", "NonNeg", "SOC", "ProgramClass", "cone_violation",
+                 "same_pattern", "dense_vector"):
+        assert getattr(old, name) is getattr(conic, name), name
+
+
 # ---------------------------------------------------------------------------
 # to_cvxpy
 # ---------------------------------------------------------------------------
@@ -362,6 +418,9 @@ def test_to_cvxpy_infeasible():
 
 def test_solvers_package_exports():
     for name in ("ConicProgram", "Zero", "NonNeg", "SOC", "ProgramClass", "Solution", "Status",
-                 "SolverError", "solve", "prepare", "available_backends", "backends_for",
-                 "default_backend", "get_backend", "Backend", "PreparedSolver"):
+                 "SolverError", "InputError", "solve", "prepare", "available_backends",
+                 "backends_for", "default_backend", "get_backend", "fallback_order", "is_direct",
+                 "accepts", "backend_modules", "Backend", "PreparedSolver", "PreparedPool"):
         assert hasattr(solvers, name), name
+    assert sorted(solvers.__all__) == sorted(set(solvers.__all__))
+    assert all(hasattr(solvers, name) for name in solvers.__all__)

@@ -77,7 +77,7 @@ def test_margin_dual_gives_unresisted_wrench():
     # Seven frictionless contacts on the cube whose only null vector is
     # (0, 0, 0, 0, 1, 1, 2) (derived in closure_checks.cube_seven_misplaced): s* = 0,
     # not closed. The
-    # duals of the first d_w rows are u with Wᵀu = y_K − s*·e ≥ 0 (DESIGN.md).
+    # duals of the first d_w rows are u with Wᵀu = y_K − s*·e ≥ 0 (docs/conventions.md).
     cs = cube_seven_misplaced()
     W, basis, _, _ = build(cs)
     sol = solvers.solve(margin_program(W, basis), "clarabel")

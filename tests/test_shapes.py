@@ -1,4 +1,4 @@
-"""Tests of closure.shapes: bad input and what every shape shares.
+"""Tests of closure.shapes and closure.shapes.base: bad input and what every shape shares.
 
 Distances to the boundary, inside tests and centroids are computed here by
 hand, independently of the code under test.
@@ -92,3 +92,41 @@ def test_polygon_with_collinear_vertex_and_many_vertices():
 def test_repr_is_short():
     assert repr(shapes.polygon(L_SHAPE)).startswith("Polygon(6 vertices")
     assert "radius=2" in repr(shapes.sphere(2))
+
+
+# ========================================================================= the package
+def test_public_names():
+    assert sorted(shapes.__all__) == sorted([
+        "Shape", "Polygon", "Ellipse", "Disc", "Box", "Sphere", "Cylinder", "PointCloud", "Mesh",
+        "polygon", "disc", "ellipse", "box", "sphere", "cylinder", "point_cloud", "mesh"])
+    for name in shapes.__all__:
+        assert getattr(shapes, name).__doc__, name
+
+
+def test_no_module_imports_another_modules_private_name():
+    import ast
+    import pathlib
+
+    for path in pathlib.Path(shapes.__file__).parent.glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom):
+                private = [a.name for a in node.names if a.name.startswith("_")]
+                assert not private, f"{path.name} imports {private} from {node.module}"
+
+
+def test_input_checks():
+    from closure.shapes.base import float_array, frozen, positive_float
+
+    assert positive_float("2.5", "x") == 2.5 and isinstance(positive_float(np.int64(3), "x"), float)
+    for bad in (0, -1.0, np.inf, np.nan, "abc", None):
+        with pytest.raises(ValueError, match="x must be a finite number > 0"):
+            positive_float(bad, "x")
+    a = float_array([[1, 2]], "pts", "(k, 2)")
+    assert a.dtype == float and a.shape == (1, 2)
+    with pytest.raises(ValueError, match=r"pts must be a \(k, 2\) array of numbers"):
+        float_array([[1, 2], [3]], "pts", "(k, 2)")
+    src = np.array([1.0, 2.0])
+    f = frozen(src)
+    assert not f.flags.writeable and src.flags.writeable and f.tolist() == [1.0, 2.0]
+    src[0] = 5.0
+    assert f[0] == 1.0  # a copy

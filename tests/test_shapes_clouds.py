@@ -1,136 +1,28 @@
-"""Tests of closure.shapes.clouds: point clouds and meshes.
-
-Distances to the boundary, inside tests and centroids are computed here by
-hand, independently of the code under test.
+"""Tests of closure.shapes.clouds: the deprecated module that re-exports
+closure.shapes.cloud and closure.shapes.mesh (tested in test_shapes_cloud.py
+and test_shapes_mesh.py).
 """
 
+import importlib
+import subprocess
 import sys
 
-import numpy as np
 import pytest
 
 from closure import shapes
 
 
-def own_edge_distance(points, tri):
-    """(k,) distance from point k to the nearest edge of its own triangle tri[k] (k, 3, 3)."""
-    a, b = tri, np.roll(tri, -1, axis=1)
-    d = b - a
-    t = np.clip(((points[:, None] - a) * d).sum(-1) / (d * d).sum(-1), 0, 1)
-    return np.linalg.norm(points[:, None] - (a + t[..., None] * d), axis=-1).min(axis=1)
+def test_clouds_is_a_deprecated_shim(monkeypatch):
+    monkeypatch.delitem(sys.modules, "closure.shapes.clouds", raising=False)
+    with pytest.warns(DeprecationWarning, match="closure.shapes.clouds is deprecated"):
+        clouds = importlib.import_module("closure.shapes.clouds")
+    assert clouds.PointCloud is shapes.PointCloud and clouds.point_cloud is shapes.point_cloud
+    assert clouds.Mesh is shapes.Mesh and clouds.mesh is shapes.mesh
+    assert sorted(clouds.__all__) == ["Mesh", "PointCloud", "mesh", "point_cloud"]
 
 
-def assert_unit(normals):
-    assert np.allclose(np.linalg.norm(normals, axis=1), 1.0)
-
-
-# ============================================================================ point clouds
-def test_point_cloud_outward_normals_are_flipped():
-    th = np.linspace(0, 2 * np.pi, 20, endpoint=False)
-    pts = np.stack([np.cos(th), np.sin(th)], 1) + [5.0, 0.0]
-    out = pts - [5.0, 0.0]
-    pc = shapes.point_cloud(pts, 3 * out)
-    assert np.allclose(pc.centroid, [5, 0]) and pc.size == pytest.approx(1.0) and pc.dim == 2
-    cs, labels = pc.sample_boundary(return_labels=True)
-    assert len(cs) == 20 and np.array_equal(labels, np.arange(20))
-    assert np.allclose(cs.normals, -out)
-    assert np.allclose(cs.center, [5, 0])
-    pc_in = shapes.point_cloud(pts, -out, inward=True, centroid=[5.0, 0.1])
-    assert np.allclose(pc_in.sample_boundary().normals, -out)
-    assert np.allclose(pc_in.centroid, [5.0, 0.1])
-
-
-def test_point_cloud_subsets():
-    rng = np.random.default_rng(0)
-    pts = rng.normal(size=(30, 3))
-    pc = shapes.point_cloud(pts, pts)
-    cs, idx = pc.sample_boundary(n=10, return_labels=True)
-    assert np.array_equal(idx, np.arange(1, 30, 3))  # ⌊(j + ½)·30/10⌋
-    assert np.allclose(cs.points, pts[idx])
-    cs, idx = pc.sample_boundary(n=10, seed=3, return_labels=True)
-    assert len(np.unique(idx)) == 10 and np.allclose(cs.points, pts[idx])
-    cs, idx = pc.sample_boundary(where=[4, 2, 8], return_labels=True)
-    assert idx.tolist() == [2, 4, 8]
-    with pytest.raises(ValueError, match="spacing"):
-        pc.sample_boundary(spacing=0.1)
-    with pytest.raises(ValueError, match="n must be <="):
-        pc.sample_boundary(n=31)
-
-
-# ================================================================================== meshes
-def _trimesh():
-    return pytest.importorskip("trimesh", reason="trimesh (optional, closure-toolkit[mesh]) is not installed")
-
-
-@pytest.mark.parametrize("seed", [None, 5])
-def test_mesh_box(seed):
-    tm = _trimesh()
-    m = shapes.mesh(tm.creation.box(extents=(2.0, 2.0, 2.0)))
-    assert m.dim == 3 and m.n_parts == 12 and m.watertight
-    assert np.allclose(m.centroid, 0) and m.size == pytest.approx(np.sqrt(3))
-    margin = 0.01
-    cs, faces = m.sample_boundary(n=600, seed=seed, margin=margin, return_labels=True)
-    assert len(cs) == 600 and faces.min() >= 0 and faces.max() < 12
-    assert np.allclose(np.abs(cs.points).max(axis=1), 1.0)  # on the surface of [-1, 1]³
-    assert_unit(cs.normals)
-    assert np.allclose(cs.normals, -m.mesh.face_normals[faces])
-    assert (((m.centroid - cs.points) * cs.normals).sum(1) > 0).all()
-    # clear of every triangle edge: barycentric coordinates ≥ margin, so a distance ≥ margin·height
-    tri = m.mesh.triangles[faces]
-    d = own_edge_distance(cs.points, tri)
-    assert d.min() >= margin * np.sqrt(2) - 1e-12  # the smallest height of these right triangles is √2
-
-
-def test_mesh_even_samples_follow_face_area():
-    tm = _trimesh()
-    m = shapes.mesh(tm.creation.box(extents=(1.0, 2.0, 4.0)))
-    _, faces = m.sample_boundary(n=700, return_labels=True)
-    counts = np.bincount(faces, minlength=12)
-    expect = 700 * m.mesh.area_faces / m.mesh.area
-    assert np.abs(counts - expect).max() < 1.0
-    assert len(m.sample_boundary(spacing=0.5)) == int(np.ceil(m.mesh.area / 0.25))
-
-
-def test_mesh_icosphere_and_tuple_and_file(tmp_path):
-    tm = _trimesh()
-    ico = tm.creation.icosphere(subdivisions=2, radius=1.0)
-    m = shapes.mesh(ico)
-    cs = m.sample_boundary(n=300, seed=0)
-    r = np.linalg.norm(cs.points, axis=1)
-    assert (r <= 1 + 1e-9).all() and (r > 0.95).all()
-    assert ((-cs.points * cs.normals).sum(1) > 0).all()
-    m2 = shapes.mesh((ico.vertices, ico.faces))
-    assert np.allclose(m2.centroid, m.centroid) and m2.n_parts == m.n_parts
-    path = tmp_path / "ico.stl"
-    ico.export(path)
-    m3 = shapes.mesh(path)
-    assert m3.n_parts == m.n_parts and np.allclose(m3.centroid, m.centroid, atol=1e-6)
-
-
-def test_open_mesh_centroid_is_area_weighted():
-    tm = _trimesh()
-    b = tm.creation.box(extents=(2.0, 2.0, 2.0))
-    keep = b.face_normals[:, 2] < 0.5  # drop the two triangles of the top face
-    open_box = tm.Trimesh(b.vertices, b.faces[keep], process=False)
-    m = shapes.mesh(open_box)
-    assert not m.watertight
-    # five unit-weight faces of area 4: ±x and ±y cancel, the bottom is at z = −1: (0, 0, −1/5)
-    assert np.allclose(m.centroid, [0, 0, -0.2])
-    cs = m.sample_boundary(n=50)
-    assert np.allclose(cs.normals, -open_box.face_normals[m.sample_boundary(n=50, return_labels=True)[1]])
-
-
-def test_mesh_without_trimesh_says_how_to_install(monkeypatch):
-    monkeypatch.setitem(sys.modules, "trimesh", None)
-    with pytest.raises(ImportError, match="pip install trimesh"):
-        shapes.mesh("anything.stl")
-
-
-def test_mesh_bad_input():
-    _trimesh()
-    with pytest.raises(ValueError, match="mesh_or_path"):
-        shapes.mesh(42)
-    with pytest.raises(ValueError, match="faces"):
-        shapes.mesh((np.zeros((3, 3)), [[0, 1, 5]]))
-    with pytest.raises(ValueError, match="area"):
-        shapes.mesh((np.zeros((3, 3)), [[0, 1, 2]]))
+def test_the_package_does_not_import_the_shim():
+    code = ("import sys, closure, closure.shapes, closure.shapes.distance; "
+            "print('closure.shapes.clouds' in sys.modules)")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0 and done.stdout.strip() == "False", done.stderr

@@ -289,7 +289,7 @@ def test_bad_arguments_raise_value_error_naming_them(kwargs, match):
     (dict(time_limit="soon"), "time_limit"),
 ])
 def test_non_numeric_arguments_raise_value_error_naming_them(kwargs, match):
-    # DESIGN.md: bad input raises a ValueError whose message names the argument.
+    # docs/conventions.md: bad input raises a ValueError whose message names the argument.
     with pytest.raises(ValueError, match=match):
         synthesize(CANDS, **kwargs)
 

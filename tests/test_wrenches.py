@@ -200,7 +200,7 @@ def test_bad_scale(scale):
 
 @pytest.mark.parametrize("scale", [[1.0, 2.0], "big"])
 def test_scale_of_wrong_type_names_the_argument(scale):
-    # A vector or a string for the (scalar) scale is bad input: DESIGN.md wants a
+    # A vector or a string for the (scalar) scale is bad input: docs/conventions.md wants a
     # ValueError that names `scale`, not numpy's/float()'s own message or a TypeError.
     cs = ContactSet([[1.0, 0.0], [-1.0, 0.0]], [[-1.0, 0.0], [1.0, 0.0]], friction=0.5)
     with pytest.raises(ValueError, match="scale"):

@@ -201,7 +201,7 @@ def _chain_closure(size, seed, family):
 
 def _task_gauge(size, seed, family):
     """min Σ normal forces s.t. W x = v, x ∈ K (8 edges): 1/t of `task_resistance`."""
-    from closure.metrics.task import _gauge_program
+    from closure.programs import gauge_program
     from closure.cones import cone_basis
     from closure.wrenches import basis_wrenches, reference as torque_reference
 
@@ -210,7 +210,7 @@ def _task_gauge(size, seed, family):
     basis = cone_basis(contacts, 8)
     c, rho = torque_reference(contacts)
     W = basis_wrenches(contacts, basis, c, rho)
-    program = _gauge_program(W, basis)
+    program = gauge_program(W, basis)
     v = rng.normal(size=6)
     b = program.b.copy()
     b[:6] = v / np.linalg.norm(v)
@@ -224,7 +224,7 @@ def _task_polar(size, seed, family):
     unbounded, which the validation has no certificate check for (rays).
     """
     from closure import force_closure
-    from closure.metrics.task import _polar_program
+    from closure.programs import polar_program
     from closure.cones import cone_basis
     from closure.wrenches import basis_wrenches, reference as torque_reference
 
@@ -235,7 +235,7 @@ def _task_polar(size, seed, family):
     basis = cone_basis(contacts, 8)
     c, rho = torque_reference(contacts)
     v = rng.normal(size=6)
-    program = _polar_program(basis_wrenches(contacts, basis, c, rho), basis)
+    program = polar_program(basis_wrenches(contacts, basis, c, rho), basis)
     return program.with_data(q=-v / np.linalg.norm(v)), None
 
 

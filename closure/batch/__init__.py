@@ -25,8 +25,8 @@ Executors
     ``executor=None`` evaluates in this process, one grasp after the other.
     Any `concurrent.futures.Executor` works: a ``ProcessPoolExecutor``, a
     Dask cluster through ``Client(...).get_executor()``, or a
-    ``ThreadPoolExecutor`` (little gain: 175 against 162 grasps/s with 2
-    threads, the metrics holding the GIL most of the time). An int n is a
+    ``ThreadPoolExecutor`` (little gain: the metrics hold the GIL most of
+    the time). An int n is a
     shortcut for ``process_pool(n)``, created and shut down inside the call.
     An executor you pass stays open (it is yours).
 
@@ -35,28 +35,25 @@ Chunks
     overhead are paid per chunk. Default size: ceil(n / (4 · workers)),
     clipped to [1, 100]: four chunks per worker balance the load, keep the
     progress bar moving and lose little to a dead worker, and 100 grasps
-    already amortise a task (measured: 265 µs a task on a process pool,
-    6.4 ms on a 2-worker Dask LocalCluster, against ~6 ms a grasp for
-    epsilon and the LP metrics). A chunk of plain `ContactSet`s of one
-    dimension is sent as one set of concatenated numpy arrays (1.3 µs a
-    grasp to pack and pickle and 300 bytes, against 10 µs and 390 bytes for
-    the ContactSet objects) and rebuilt, read-only, in the worker. At most
+    already amortise the cost of a task, on a process pool and on Dask. A
+    chunk of plain `ContactSet`s of one dimension is sent as one set of
+    concatenated numpy arrays (smaller and faster to pickle than the
+    ContactSet objects) and rebuilt, read-only, in the worker. At most
     4 · workers chunks are in flight at once, so a long input is not all
     queued (or, with Dask, all shipped) at the start.
 
 Start method of `process_pool`
-    "forkserver" by default. Throughput is the same for every start method
-    (~500 grasps/s on 2 processes against ~255 serially); start-up is
-    not: fork 0.03 s, but it copies the parent with its threads (HiGHS's
-    pool, which solvers/highs_.py resets in children; tqdm's monitor; a Dask
-    client's event loop) and whatever locks they hold (Python 3.12 warns,
-    3.14 no longer defaults to it); spawn 1.0-1.1 s for every pool (each
-    worker imports numpy, scipy, the solvers and numba, and loads the
-    compiled kernel of `closure.kernels` from numba's disk cache);
-    forkserver 0.75 s once per process, its server importing closure,
-    closure.metrics, the solver backends and the kernel, then 0.04 s per
-    pool, and never a threaded parent forked.
-    Tables in benchmarks/README.md, "Batch evaluation (issue 6)".
+    "forkserver" by default. Throughput is the same for every start method;
+    start-up is not. fork is the fastest to start, but it copies the parent
+    with its threads (HiGHS's pool, which solvers/highs_.py resets in
+    children; tqdm's monitor; a Dask client's event loop) and whatever locks
+    they hold (Python 3.12 warns, 3.14 no longer defaults to it); spawn pays
+    a full start for every pool (each worker imports numpy, scipy, the
+    solvers and numba, and loads the compiled kernel of `closure.kernels`
+    from numba's disk cache); forkserver pays that once per process, its
+    server importing closure, closure.metrics, the solver backends and the
+    kernel, then little per pool, and never forks a threaded parent.
+    Measured tables in benchmarks/README.md, "batch_speed".
 
 Progress
     A tqdm bar on stderr (a plain counter line when tqdm is missing) when
@@ -76,12 +73,9 @@ import operator
 import sys
 from collections.abc import Iterable, Mapping
 
-from .workers import (DEFAULT_START_METHOD, PROGRESS_THRESHOLD, _column_order, _default_evaluator,
-                      _describe, _evaluate_one, _progress_bar, _rows, _run_chunks,
+from .workers import (DEFAULT_START_METHOD, PROGRESS_THRESHOLD, column_order, default_evaluator,
+                      describe_error, evaluate_one, progress_bar, collect_rows, run_chunks,
                       default_chunksize, process_pool, worker_count)
-
-__all__ = ["evaluate_many", "to_arrays", "process_pool", "default_chunksize", "worker_count",
-           "DEFAULT_START_METHOD"]
 
 __all__ = ["evaluate_many", "to_arrays", "process_pool", "default_chunksize", "worker_count",
            "DEFAULT_START_METHOD"]
@@ -97,7 +91,7 @@ def to_arrays(rows):
     import numpy as np
 
     rows = list(rows)
-    keys = _column_order(rows)
+    keys = column_order(rows)
     out = {}
     for key in keys:
         if key == "index":
@@ -180,22 +174,22 @@ def evaluate_many(grasps, metrics=None, executor=None, chunksize=None, progress=
     if chunksize is None:
         chunksize = default_chunksize(n, workers)
     show = progress if progress is not None else (n > PROGRESS_THRESHOLD and _stderr_is_tty())
-    bar = _progress_bar(n) if show else None
+    bar = progress_bar(n) if show else None
     try:
         if executor is None:
             results = []
             for g in grasps:
-                results.append(_evaluate_one(g, evaluate, call))
+                results.append(evaluate_one(g, evaluate, call))
                 if bar is not None:
                     bar.update(1)
         else:
-            results = _run_chunks(executor, grasps, chunksize, evaluate, call, workers, bar)
+            results = run_chunks(executor, grasps, chunksize, evaluate, call, workers, bar)
     finally:
         if bar is not None:
             bar.close()
         if owned:
             executor.shutdown(wait=True, cancel_futures=True)
-    return _rows(results, expected)
+    return collect_rows(results, expected)
 
 
 # ------------------------------------------------------------------ argument checks
@@ -247,7 +241,7 @@ def _check_evaluator(evaluate, call):
     Returns the metric names expected in the rows, as far as known (None if not)."""
     if evaluate is not None and not callable(evaluate):
         raise ValueError(f"evaluate must be a callable, got {type(evaluate).__name__}")
-    fn = evaluate if evaluate is not None else _default_evaluator()
+    fn = evaluate if evaluate is not None else default_evaluator()
     try:
         signature = inspect.signature(fn)
     except (TypeError, ValueError):  # builtins without a signature: nothing to check
@@ -273,33 +267,16 @@ def _check_picklable(evaluate, call):
         except Exception as exc:  # noqa: BLE001 - PicklingError, AttributeError, TypeError ...
             hint = " (a module-level function)" if name == "evaluate" else ""
             raise ValueError(f"{name} must be picklable{hint} to run on a process pool: "
-                             f"{_describe(exc)}") from None
+                             f"{describe_error(exc)}") from None
 
 
 def _check_metric_names(call):
-    """Unknown metric names of closure.metrics (or a metric without its input, such as
-    task_resistance without task_vertices), as a ValueError before any work is sent."""
-    from .. import metrics as _metrics
+    """The metric names of the call, checked by `closure.metrics.metric_names` before any
+    work is sent (unknown names, or a metric without its input such as task_resistance
+    without task_vertices, are a ValueError)."""
+    from ..metrics import metric_names
 
-    resolve = getattr(_metrics, "_metric_names", None)
-    if callable(resolve):
-        try:
-            return tuple(resolve(call.get("metrics"), call.get("task_vertices"),
-                                 call.get("wrench")))
-        except TypeError:  # its signature changed: fall back to the name check below
-            pass
-    names = call.get("metrics") or ()
-    known = None
-    for attr in ("METRICS", "METRIC_NAMES", "NAMES", "REGISTRY"):
-        value = getattr(_metrics, attr, None)
-        if isinstance(value, (Mapping, tuple, list, frozenset, set)):
-            known = set(value)
-            break
-    if known is not None:
-        unknown = [m for m in names if isinstance(m, str) and m not in known]
-        if unknown:
-            raise ValueError(f"metrics: unknown {unknown}; closure.metrics knows {sorted(known)}")
-    return call.get("metrics")
+    return tuple(metric_names(call.get("metrics"), call.get("task_vertices"), call.get("wrench")))
 
 
 def _stderr_is_tty():

@@ -2,7 +2,7 @@
 
 Importing this module calls `closure.kernels.warm()`, so every worker the
 server forks starts with the kernel of `force_closure` in memory instead of
-importing numba and reading its disk cache (~0.35 s a worker).
+importing numba and reading its disk cache in every worker.
 """
 
 from .. import kernels

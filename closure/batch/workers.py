@@ -47,20 +47,19 @@ def process_pool(max_workers=None, start_method=None):
         raise ValueError(f"start_method must be one of {methods}, got {start_method!r}")
     ctx = mp.get_context(start_method)
     if start_method == "forkserver":
-        ctx.set_forkserver_preload(_preload_modules())
+        ctx.set_forkserver_preload(preload_modules())
     return cf.ProcessPoolExecutor(max_workers=max_workers, mp_context=ctx)
 
 
-def _preload_modules():
+def preload_modules():
     """closure, closure.metrics and the installed direct solver backends (their imports
-    are most of a worker's start-up: ~0.2 s for clarabel, highspy and scipy.optimize)."""
+    are most of a worker's start-up)."""
     import importlib.util
 
-    from solvers.registry import DIRECT_BACKENDS
+    import solvers
 
     mods = [m for m in _PRELOAD if importlib.util.find_spec(m) is not None]
-    return mods + [m for m, dep in DIRECT_BACKENDS.values()
-                   if importlib.util.find_spec(dep) is not None]
+    return mods + list(solvers.backend_modules())
 
 
 def worker_count(executor):
@@ -86,41 +85,41 @@ def default_chunksize(n, workers):
     return max(1, min(MAX_CHUNK, math.ceil(n / (CHUNKS_PER_WORKER * max(1, workers)))))
 
 
-def _default_evaluator():
+def default_evaluator():
     from ..metrics import evaluate
 
     return evaluate
 
 
-def _describe(exc):
+def describe_error(exc):
     message = str(exc)
     return f"{type(exc).__name__}: {message}" if message else type(exc).__name__
 
 
-def _evaluate_one(grasp, evaluate, call):
+def evaluate_one(grasp, evaluate, call):
     """(values, None) or (None, "Type: message") for one grasp; never raises an Exception."""
     try:
-        fn = _default_evaluator() if evaluate is None else evaluate
+        fn = default_evaluator() if evaluate is None else evaluate
         values = fn(grasp, **call)
         if not isinstance(values, Mapping):
             raise TypeError(f"the evaluator must return a dict of metric values, got "
                             f"{type(values).__name__}")
         return dict(values), None
     except Exception as exc:  # noqa: BLE001 - every failure of one grasp goes in its row
-        return None, _describe(exc)
+        return None, describe_error(exc)
 
 
-def _evaluate_chunk(chunk, evaluate, call):
-    """Worker task: a chunk (a list of grasps, or `_pack`'s arrays) → list of (values, error)."""
+def evaluate_chunk(chunk, evaluate, call):
+    """Worker task: a chunk (a list of grasps, or `pack_chunk`'s arrays) → list of (values, error)."""
     if isinstance(chunk, tuple) and chunk and chunk[0] == _PACKED:
-        chunk = _unpack(chunk)
-    return [_evaluate_one(g, evaluate, call) for g in chunk]
+        chunk = unpack_chunk(chunk)
+    return [evaluate_one(g, evaluate, call) for g in chunk]
 
 
 _PACKED = "closure.batch:packed-contacts:v1"
 
 
-def _pack(grasps):
+def pack_chunk(grasps):
     """A chunk of plain ContactSets of one dimension as concatenated arrays (else the list)."""
     from ..contacts import ContactSet
 
@@ -139,11 +138,11 @@ def _pack(grasps):
             centers[i], has_center[i] = g.center, True
     scales = np.array([np.nan if g.scale is None else g.scale for g in grasps])
     cat = [np.concatenate([getattr(g, a) for g in grasps]) for a in
-           ("points", "normals", "friction", "torsion", "model")]
+           ("points", "normals", "friction", "torsion", "model_codes")]
     return (_PACKED, counts, *cat, centers, has_center, scales)
 
 
-def _unpack(packed):
+def unpack_chunk(packed):
     import numpy as np
 
     from ..contacts import ContactSet
@@ -165,7 +164,7 @@ def _unpack(packed):
 
 
 # ------------------------------------------------------------------ dispatch
-def _run_chunks(executor, grasps, chunksize, evaluate, call, workers, bar):
+def run_chunks(executor, grasps, chunksize, evaluate, call, workers, bar):
     n = len(grasps)
     results = [None] * n
     starts = list(range(0, n, chunksize))
@@ -182,9 +181,9 @@ def _run_chunks(executor, grasps, chunksize, evaluate, call, workers, bar):
     def submit(start, stop):
         chunk = grasps[start:stop]
         try:
-            future = executor.submit(_evaluate_chunk, _pack(chunk), evaluate, call)
+            future = executor.submit(evaluate_chunk, pack_chunk(chunk), evaluate, call)
         except Exception as exc:  # noqa: BLE001 - a broken or shut-down executor, unpicklable work
-            fail(start, stop, _describe(exc))
+            fail(start, stop, describe_error(exc))
             return
         pending[future] = (start, stop)
 
@@ -200,7 +199,7 @@ def _run_chunks(executor, grasps, chunksize, evaluate, call, workers, bar):
                 if stop - start > 1 and not isinstance(exc, cf.BrokenExecutor):
                     retry.append((start, stop))
                 else:
-                    fail(start, stop, _describe(exc))
+                    fail(start, stop, describe_error(exc))
                 continue
             results[start:stop] = out
             if bar is not None:
@@ -227,7 +226,7 @@ def _run_chunks(executor, grasps, chunksize, evaluate, call, workers, bar):
 
 
 # ------------------------------------------------------------------ rows
-def _rows(results, expected):
+def collect_rows(results, expected):
     names = {}
     for values, _ in results:
         if values is not None:
@@ -253,7 +252,7 @@ def _rows(results, expected):
     return rows
 
 
-def _column_order(rows):
+def column_order(rows):
     keys = {"index": None}
     for r in rows:
         for k in r:
@@ -264,7 +263,7 @@ def _column_order(rows):
 
 
 # ------------------------------------------------------------------ progress
-def _progress_bar(total):
+def progress_bar(total):
     try:
         from tqdm.auto import tqdm
     except ImportError:

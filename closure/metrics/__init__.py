@@ -1,4 +1,4 @@
-"""Grasp quality metrics, on the conventions of DESIGN.md.
+"""Grasp quality metrics, on the conventions of docs/conventions.md ("Quality metrics").
 
 Every metric takes the contacts, a cone (``"exact"`` or a number of edges m),
 and the torque reference c and scale ρ of `closure.wrenches.reference`, and
@@ -24,7 +24,7 @@ Metrics (Roa and Suárez [2] review them all):
   cone.
 - `volume` of the Q1 wrench space.
 - `min_singular_value` and `isotropy` (σ_min / σ_max) of the grasp map G.
-- `margin`: the value s* of DESIGN.md's force-closure program (for polyhedral
+- `margin`: the value s* of the force-closure margin program (for polyhedral
   cones the min-weight metric of FRoGGeR [4]); it does not depend on c or ρ.
 - `task_resistance`: the largest t with t·T inside the Q1 wrench space, T the
   convex hull of given task wrenches; an LP (polyhedral) or SOCP (exact) per
@@ -56,15 +56,22 @@ References
 
 from __future__ import annotations
 
-from .base import (DEFAULT_METRICS, FLAT_TOL, METRICS, ZERO_TOL, EpsilonBounds, MetricError,
-                   Score, _Grasp)
-from .grasp_map import (_isotropy, _margin, _min_singular_value, isotropy, margin,
+from ..errors import MetricError
+from ..tolerances import FLAT_TOL, ZERO_TOL
+from .base import DEFAULT_METRICS, MAX_MINKOWSKI_POINTS, METRICS, EpsilonBounds, MetricContext, Score
+from .grasp_map import (isotropy_of, margin_of, min_singular_value_of, isotropy, margin,
                         min_singular_value)
-from .hull import _epsilon, _volume, convex_hull, epsilon, epsilon_bounds, minkowski_points, volume
-from .task import _min_force_for, _task_resistance, min_force_for, task_resistance
+from .hull import epsilon_of, volume_of, convex_hull, epsilon, epsilon_bounds, minkowski_points, volume
+from .task import min_force_for_of, task_resistance_of, min_force_for, task_resistance
 
 
-def _metric_names(metrics, task_vertices, wrench):
+def metric_names(metrics, task_vertices=None, wrench=None) -> list[str]:
+    """The metric names `evaluate` computes for these arguments, checked.
+
+    None gives `DEFAULT_METRICS`, plus "task_resistance" when task_vertices
+    is given and "min_force_for" when wrench is given; a ValueError names an
+    unknown metric or a metric whose input is missing.
+    """
     if metrics is None:
         names = list(DEFAULT_METRICS)
         if task_vertices is not None:
@@ -90,14 +97,14 @@ def _metric_names(metrics, task_vertices, wrench):
 
 
 _DISPATCH = {
-    "epsilon": lambda g, tv, w: _epsilon(g, "l1"),
-    "epsilon_linf": lambda g, tv, w: _epsilon(g, "linf"),
-    "volume": lambda g, tv, w: _volume(g),
-    "min_singular_value": lambda g, tv, w: _min_singular_value(g),
-    "isotropy": lambda g, tv, w: _isotropy(g),
-    "margin": lambda g, tv, w: _margin(g),
-    "task_resistance": lambda g, tv, w: _task_resistance(g, tv),
-    "min_force_for": lambda g, tv, w: _min_force_for(g, w),
+    "epsilon": lambda g, tv, w: epsilon_of(g, "l1"),
+    "epsilon_linf": lambda g, tv, w: epsilon_of(g, "linf"),
+    "volume": lambda g, tv, w: volume_of(g),
+    "min_singular_value": lambda g, tv, w: min_singular_value_of(g),
+    "isotropy": lambda g, tv, w: isotropy_of(g),
+    "margin": lambda g, tv, w: margin_of(g),
+    "task_resistance": lambda g, tv, w: task_resistance_of(g, tv),
+    "min_force_for": lambda g, tv, w: min_force_for_of(g, w),
 }
 
 
@@ -135,18 +142,12 @@ def evaluate(contacts, metrics=None, cone=8, center=None, scale=None, task_verti
         Unknown metric names (listing the known ones), a metric whose input
         is missing, bad contacts, cone, center, scale or inputs.
     """
-    names = _metric_names(metrics, task_vertices, wrench)
-    g = _Grasp(contacts, cone, center, scale, solver)
+    names = metric_names(metrics, task_vertices, wrench)
+    g = MetricContext(contacts, cone, center, scale, solver)
     return {name: float(_DISPATCH[name](g, task_vertices, wrench).value) for name in names}
 
 
-__all__ = ["Score", "EpsilonBounds", "MetricError", "METRICS", "DEFAULT_METRICS", "ZERO_TOL",
-           "FLAT_TOL", "MAX_MINKOWSKI_POINTS", "epsilon", "epsilon_bounds", "volume",
+__all__ = ["metric_names", "Score", "EpsilonBounds", "MetricError", "MetricContext", "METRICS", "DEFAULT_METRICS",
+           "ZERO_TOL", "FLAT_TOL", "MAX_MINKOWSKI_POINTS", "epsilon", "epsilon_bounds", "volume",
            "min_singular_value", "isotropy", "margin", "task_resistance", "min_force_for",
            "evaluate", "convex_hull", "minkowski_points"]
-
-
-__all__ = ["epsilon", "epsilon_bounds", "volume", "min_singular_value", "isotropy", "margin",
-           "task_resistance", "min_force_for", "evaluate", "convex_hull", "minkowski_points",
-           "Score", "EpsilonBounds", "MetricError", "METRICS", "DEFAULT_METRICS", "ZERO_TOL",
-           "FLAT_TOL"]

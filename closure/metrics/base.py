@@ -1,4 +1,4 @@
-"""Shared pieces of the metrics: tolerances, `Score`, the per-grasp cache."""
+"""Shared pieces of the metrics: `Score`, `EpsilonBounds`, the per-grasp `MetricContext`."""
 
 from __future__ import annotations
 
@@ -11,17 +11,13 @@ import solvers
 from ..analysis import force_closure
 from ..cones import check_cone, cone_basis
 from ..contacts import ContactSet
+from ..errors import MetricError
+from ..tolerances import FLAT_TOL, ZERO_TOL
 from ..wrenches import basis_wrenches, reference
 
 
-#: a hull metric at or below this (in the scaled wrench coordinates, which are
-#: O(1): normal components 1, torques divided by ρ) is "origin on the boundary": 0
-ZERO_TOL = 1e-10
-#: relative thickness σ_min/σ_max below which a point set counts as flat: its
-#: hull then lies in a slab of half-width σ_min, so its inradius is below that
-FLAT_TOL = 1e-10
 #: largest Minkowski-sum point set epsilon(norm="linf") hulls, per wrench dimension
-#: (6561 points in 6D, 4 hard contacts with 8 edges, already take ~5 s in qhull)
+#: (qhull's time grows steeply with the point count in 6D: benchmarks/README.md)
 MAX_MINKOWSKI_POINTS = {3: 200_000, 6: 20_000}
 
 #: every metric name `evaluate` knows
@@ -32,11 +28,6 @@ METRICS = ("epsilon", "epsilon_linf", "volume", "min_singular_value", "isotropy"
 DEFAULT_METRICS = ("epsilon", "volume", "min_singular_value", "isotropy", "margin")
 
 
-class MetricError(RuntimeError):
-    """qhull could not hull a full-dimensional, well-conditioned point set, even joggled."""
-
-
-# ====================================================================== results
 @dataclass(frozen=True, eq=False, repr=False)
 class Score:
     """One metric's value with the conventions that made it.
@@ -102,7 +93,8 @@ class EpsilonBounds:
         """hi − lo."""
         return self.hi - self.lo
 
-    def __contains__(self, value):
+    def __contains__(self, value) -> bool:
+        """Whether lo ≤ value ≤ hi."""
         return self.lo <= float(value) <= self.hi
 
     def __repr__(self):
@@ -110,9 +102,13 @@ class EpsilonBounds:
                 f"width={self.width:.3g})")
 
 
-# ====================================================================== the shared context
-class _Grasp:
-    """One grasp with one cone and one reference; caches what several metrics share."""
+class MetricContext:
+    """One grasp with one cone and one reference; caches what several metrics share.
+
+    `closure.metrics.evaluate` builds one and hands it to the ``*_of``
+    functions of each metric (`epsilon_of`, `margin_of`, ...), so the hull,
+    the grasp map's singular values and the closure test are computed once.
+    """
 
     def __init__(self, contacts, cone, center=None, scale=None, solver=None):
         if not isinstance(contacts, ContactSet):
@@ -126,10 +122,12 @@ class _Grasp:
         self._cache = {}
 
     @property
-    def d_w(self):
+    def d_w(self) -> int:
+        """The wrench dimension: 3 in the plane, 6 in space."""
         return self.contacts.wrench_dim
 
-    def _cached(self, key, make):
+    def cached(self, key, make):
+        """The value stored under ``key``, made by ``make()`` the first time."""
         if key not in self._cache:
             self._cache[key] = make()
         return self._cache[key]
@@ -139,7 +137,7 @@ class _Grasp:
         def make():
             b = cone_basis(self.contacts, cone)
             return b, basis_wrenches(self.contacts, b, self.center, self.scale)
-        return self._cached(("basis", cone), make)
+        return self.cached(("basis", cone), make)
 
     def edges_cone(self, who):
         """The int m whose edges give the hull metrics; 'exact' only in the plane."""
@@ -153,36 +151,27 @@ class _Grasp:
             "certified interval around the exact-cone value")
 
     def hull(self, norm, max_points=None, who="epsilon"):
-        """`_HullValue` of the Q1 ("l1") or Q∞ ("linf") wrench space."""
+        """`HullValue` of the Q1 ("l1") or Q∞ ("linf") wrench space."""
         m = self.edges_cone(who)
-        return self._cached(("hull", norm, m, max_points),
-                            lambda: _hull_of(self, m, norm, max_points))
+        from .hull import wrench_space_hull
+
+        return self.cached(("hull", norm, m, max_points),
+                           lambda: wrench_space_hull(self, m, norm, max_points))
 
     def closure(self):
         """`force_closure` with this grasp's cone and reference (computed once)."""
-        return self._cached("closure", lambda: force_closure(
+        return self.cached("closure", lambda: force_closure(
             self.contacts, self.cone, solver=self.solver, center=self.center, scale=self.scale))
 
     @property
-    def closed(self):
+    def closed(self) -> bool:
+        """Whether `closure` says the grasp is force closed."""
         return bool(self.closure().closed)
 
-    def score(self, value, metric, **details):
+    def score(self, value, metric: str, **details) -> Score:
+        """A `Score` of this grasp's conventions."""
         return Score(float(value), metric, self.center, self.scale, self.cone, details)
 
 
-# ====================================================================== hulls
-@dataclass(frozen=True)
-class _HullValue:
-    q: float                     # inradius about the origin, 0 when not closed
-    volume: float                # 0 when not closed
-    equations: np.ndarray | None  # (F, d+1): a_f·x + b_f ≤ 0 inside, ‖a_f‖ = 1
-    reason: str                  # why the value is 0 ("" when closed)
-    options: str | None          # the qhull options that succeeded
-    points: int
-
-
-def _hull_of(grasp, m, norm, max_points):
-    from .hull import _wrench_space_hull
-
-    return _wrench_space_hull(grasp, m, norm, max_points)
+__all__ = ["Score", "EpsilonBounds", "MetricContext", "METRICS", "DEFAULT_METRICS",
+           "MAX_MINKOWSKI_POINTS", "MetricError", "ZERO_TOL", "FLAT_TOL"]

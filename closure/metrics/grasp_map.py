@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-
 import numpy as np
 
-
 from ..wrenches import wrench_matrix
-from .base import Score, _Grasp
+from .base import Score, MetricContext
 
 
 def _singular_values(g):
@@ -15,7 +13,7 @@ def _singular_values(g):
         G = wrench_matrix(g.contacts, "exact", g.center, g.scale).matrix
         s = np.linalg.svd(G, compute_uv=False) if G.shape[1] else np.zeros(0)
         return np.concatenate([s, np.zeros(max(0, g.d_w - s.size))])[: g.d_w]
-    return g._cached("sigma", make)
+    return g.cached("sigma", make)
 
 
 def min_singular_value(contacts, cone="exact", center=None, scale=None, solver=None) -> Score:
@@ -27,11 +25,11 @@ def min_singular_value(contacts, cone="exact", center=None, scale=None, solver=N
     unit contact-force vector. 0.0 when the grasp is not closed with `cone`
     (`force_closure`); depends on c and ρ.
     """
-    g = _Grasp(contacts, cone, center, scale, solver)
-    return _min_singular_value(g)
+    g = MetricContext(contacts, cone, center, scale, solver)
+    return min_singular_value_of(g)
 
 
-def _min_singular_value(g):
+def min_singular_value_of(g):
     if not g.closed:
         return g.score(0.0, "min_singular_value", closed=False)
     s = _singular_values(g)
@@ -43,20 +41,19 @@ def isotropy(contacts, cone="exact", center=None, scale=None, solver=None) -> Sc
 
     0.0 when the grasp is not closed with `cone`; depends on c and ρ.
     """
-    g = _Grasp(contacts, cone, center, scale, solver)
-    return _isotropy(g)
+    g = MetricContext(contacts, cone, center, scale, solver)
+    return isotropy_of(g)
 
 
-def _isotropy(g):
+def isotropy_of(g):
     if not g.closed:
         return g.score(0.0, "isotropy", closed=False)
     s = _singular_values(g)
     return g.score(s[-1] / s[0] if s[0] > 0 else 0.0, "isotropy", closed=True)
 
 
-# ====================================================================== programs
 def margin(contacts, cone="exact", center=None, scale=None, solver=None) -> Score:
-    """The force-closure margin s* of DESIGN.md's program (`force_closure(...).margin`).
+    """The force-closure margin s* of the margin program (`force_closure(...).margin`).
 
     maximise s subject to W x = 0, Σ normal forces = 1, x − s·e ∈ K: the
     largest weight every cone axis can carry in an internal force of unit
@@ -64,11 +61,11 @@ def margin(contacts, cone="exact", center=None, scale=None, solver=None) -> Scor
     FRoGGeR [4]), an SOCP for exact ones. Independent of c and ρ (W x = 0 is).
     0.0 when not closed.
     """
-    g = _Grasp(contacts, cone, center, scale, solver)
-    return _margin(g)
+    g = MetricContext(contacts, cone, center, scale, solver)
+    return margin_of(g)
 
 
-def _margin(g):
+def margin_of(g):
     res = g.closure()
     return g.score(res.margin if res.closed else 0.0, "margin", closed=bool(res.closed),
                    backend=res.backend)

@@ -7,13 +7,44 @@ from __future__ import annotations
 
 import math
 
+from dataclasses import dataclass
+
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
 from ..cones import check_cone
 from ..contacts import FRICTIONLESS, SOFT, cross3
-from .base import (FLAT_TOL, MAX_MINKOWSKI_POINTS, ZERO_TOL, EpsilonBounds, MetricError, Score,
-                   _Grasp, _HullValue)
+from ..errors import MetricError
+from ..tolerances import FLAT_TOL, ZERO_TOL
+from .base import MAX_MINKOWSKI_POINTS, EpsilonBounds, MetricContext, Score
+
+
+@dataclass(frozen=True)
+class HullValue:
+    """The hull of a grasp wrench space, as the hull metrics read it.
+
+    Attributes
+    ----------
+    q : float
+        Inradius about the origin (Ferrari–Canny Q); 0 when not closed.
+    volume : float
+        Hull volume; 0 when not closed.
+    equations : (F, d + 1) array or None
+        Facets a_f·x + b_f ≤ 0 inside, ‖a_f‖ = 1.
+    reason : str
+        Why the value is 0 ("" when closed).
+    options : str or None
+        The qhull options that succeeded.
+    points : int
+        Number of points hulled.
+    """
+
+    q: float
+    volume: float
+    equations: np.ndarray | None
+    reason: str
+    options: str | None
+    points: int
 
 
 _SMALL_HULL = 1000  # up to this many points, try qhull without merging first (validated)
@@ -95,7 +126,7 @@ def minkowski_points(groups, max_points):
     return S
 
 
-def _wrench_space_hull(grasp, m, norm, max_points):
+def wrench_space_hull(grasp, m, norm, max_points):
     """Q and volume of conv({0} ∪ edge wrenches) (l1) or of Σ_i conv({0} ∪ edges of i) (linf)."""
     basis, W = grasp.basis(m)
     d = W.shape[0]
@@ -107,13 +138,13 @@ def _wrench_space_hull(grasp, m, norm, max_points):
         points = minkowski_points(groups, limit) if groups else np.zeros((1, d))
     hull, reason, options = convex_hull(points)
     if hull is None:
-        return _HullValue(0.0, 0.0, None, reason, None, len(points))
+        return HullValue(0.0, 0.0, None, reason, None, len(points))
     eq = hull.equations
     q = float((-eq[:, d]).min())
     if not q > ZERO_TOL:
-        return _HullValue(0.0, 0.0, eq, "the origin is on the boundary of the wrench space",
+        return HullValue(0.0, 0.0, eq, "the origin is on the boundary of the wrench space",
                           options, len(points))
-    return _HullValue(q, float(hull.volume), eq, "", options, len(points))
+    return HullValue(q, float(hull.volume), eq, "", options, len(points))
 
 
 def _check_norm(norm):
@@ -170,11 +201,11 @@ def epsilon(contacts, norm="l1", cone=8, center=None, scale=None, max_points=Non
     qhull; a ValueError says so beyond `max_points`.
     """
     norm = _check_norm(norm)
-    g = _Grasp(contacts, cone, center, scale)
-    return _epsilon(g, norm, max_points)
+    g = MetricContext(contacts, cone, center, scale)
+    return epsilon_of(g, norm, max_points)
 
 
-def _epsilon(g, norm, max_points=None):
+def epsilon_of(g, norm, max_points=None):
     h = g.hull(norm, max_points)
     name = "epsilon" if norm == "l1" else "epsilon_linf"
     return g.score(h.q, name, norm=norm, **_hull_details(h))
@@ -187,11 +218,11 @@ def volume(contacts, cone=8, center=None, scale=None) -> Score:
     (f, τ/ρ): the volume scales as ρ^−(d_w − d) (ρ⁻¹ in the plane, ρ⁻³ in
     space). 0.0 when the grasp is not closed or the hull is flat.
     """
-    g = _Grasp(contacts, cone, center, scale)
-    return _volume(g)
+    g = MetricContext(contacts, cone, center, scale)
+    return volume_of(g)
 
 
-def _volume(g):
+def volume_of(g):
     h = g.hull("l1", who="volume")
     return g.score(h.volume, "volume", **_hull_details(h))
 
@@ -207,7 +238,7 @@ def _support_exact(contacts, U, c, rho, norm):
     """
     r = contacts.points - c
     n = contacts.normals
-    mu = np.where(contacts.model == FRICTIONLESS, 0.0, contacts.friction)
+    mu = np.where(contacts.model_codes == FRICTIONLESS, 0.0, contacts.friction)
     F, k = U.shape[0], r.shape[0]
     uf = U[:, None, :3]
     ut = np.broadcast_to(U[:, None, 3:], (F, k, 3)).reshape(-1, 3)
@@ -254,8 +285,8 @@ def epsilon_bounds(contacts, m, norm="l1", center=None, scale=None,
     m = check_cone(m)
     if m == "exact":
         raise ValueError("m must be a number of edges >= 3, got 'exact'")
-    g = _Grasp(contacts, m, center, scale)
-    model = contacts.model
+    g = MetricContext(contacts, m, center, scale)
+    model = contacts.model_codes
     if ((model == SOFT) & ((contacts.friction > 0) | (contacts.torsion > 0))).any():
         raise ValueError("contacts: epsilon_bounds supports frictionless and hard contacts; "
                          "the elliptic cone of a soft contact has no inscribed m-edge cone here")
@@ -266,7 +297,7 @@ def epsilon_bounds(contacts, m, norm="l1", center=None, scale=None,
                              dict(base, hi_circumscribed=lo_h.q, hi_support=lo_h.q))
     wider = contacts.with_friction(contacts.friction / math.cos(math.pi / m),
                                    model=contacts.models, torsion=contacts.torsion)
-    g_hi = _Grasp(wider, m, g.center, g.scale)
+    g_hi = MetricContext(wider, m, g.center, g.scale)
     hi_h = g_hi.hull(norm, max_points)
     hi = hi_circ = hi_h.q
     normals = [h.equations[:, :-1] for h in (lo_h, hi_h) if h.equations is not None]

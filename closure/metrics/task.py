@@ -2,18 +2,19 @@
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import numpy as np
-import scipy.sparse as sp
 
 import solvers
-from solvers import ConicProgram, Zero
 
-from ..analysis import CERT_TOL, CertificateError, _backend_order, _singular_values, equilibrium
+from ..analysis import equilibrium
 from ..certificates import check_unresisted
-from ..programs import cone_list
-from .base import ZERO_TOL, MetricError, Score, _Grasp
+from ..errors import CertificateError, MetricError
+from ..programs import (gauge_program, polar_program, polar_structure, polar_values,
+                        polar_weights)
+from ..rank import singular_values
+from ..solving import POLAR_POOL, backend_order, take
+from ..tolerances import CERT_TOL, RESIDUAL_TOL, SLACK_TOL, ZERO_TOL
+from .base import MetricContext, Score
 from .hull import convex_hull
 
 
@@ -30,76 +31,6 @@ def _task_matrix(task_vertices, d_w):
     if not (np.abs(T) > 0).any():
         raise ValueError("task_vertices must contain a nonzero wrench")
     return T
-
-
-def _gauge_program(W, basis):
-    """min Σ_normal x  subject to  W x = v,  x ∈ K   (v set through b: rows 0..d_w−1).
-
-    A = [W; −I] in CSC, b = (v, 0), cones Zero(d_w) × K. Its value γ(v) is
-    the gauge of the Q1 wrench space at v, so v/γ(v) is on its boundary.
-    """
-    d_w, N = W.shape
-    data = np.empty((N, d_w + 1))
-    data[:, :d_w] = W.T
-    data[:, d_w] = -1.0
-    rows = np.empty((N, d_w + 1), dtype=np.int32)
-    rows[:, :d_w] = np.arange(d_w, dtype=np.int32)
-    rows[:, d_w] = d_w + np.arange(N, dtype=np.int32)
-    indptr = np.arange(0, (N + 1) * (d_w + 1), d_w + 1, dtype=np.int32)
-    A = sp.csc_matrix((data.ravel(), rows.ravel(), indptr), shape=(d_w + N, N))
-    q = basis.normal.astype(float)
-    cones = [Zero(d_w)] + cone_list(basis)
-    return ConicProgram._trusted(q, A, np.zeros(d_w + N), cones)
-
-
-def _polar_program(W, basis):
-    """min −v·u subject to h(u) ≤ 1: the dual of `_gauge_program` (v set through q).
-
-    h is the support function of `_support`, so the constraint is one row
-    per generator, w_e·u ≤ 1 (≤ 0 for a generator without a normal
-    component), and per SOC block (c, a) the cone (1 − g₀·u, G_aᵀu) ∈ SOC
-    (A rows g₀ᵀ and −G_aᵀ): d_w variables, one row per column of W. Its
-    value is −γ(v) (strong duality of the gauge, whose program is strictly
-    feasible when the grasp is closed); its duals y on the rows, with the
-    sign of every SOC block's tail flipped (`_polar_weights`), are weights
-    x ∈ K with W x = v, the gauge program's answer.
-    """
-    d_w, N = W.shape
-    indices, indptr = _dense_pattern(N, d_w)
-    A = sp.csc_matrix((_polar_values(W, basis), indices.copy(), indptr.copy()), shape=(N, d_w))
-    return ConicProgram._trusted(np.zeros(d_w), A, basis.normal.astype(float), cone_list(basis))
-
-
-def _polar_values(W, basis):
-    """The CSC nonzeros of the polar program's A (full pattern, column by column)."""
-    values = np.array(W)
-    if basis.soc_sizes:
-        values[:, _block_tails(basis)] *= -1.0
-    return values.ravel()
-
-
-@lru_cache(maxsize=64)
-def _dense_pattern(rows, cols):
-    """CSC indices and indptr of a full rows × cols matrix (read-only)."""
-    indices = np.tile(np.arange(rows, dtype=np.int32), cols)
-    indptr = np.arange(0, rows * cols + 1, rows, dtype=np.int32)
-    indices.flags.writeable = indptr.flags.writeable = False
-    return indices, indptr
-
-
-def _block_tails(basis):
-    """The columns of SOC blocks other than their first (axis) column."""
-    tail = ~basis.normal
-    tail[:basis.n_nonneg] = False
-    return tail
-
-
-def _polar_weights(Y, basis):
-    """Gauge weights x (rows) from the polar program's duals y (rows)."""
-    X = np.array(Y, dtype=float)
-    if basis.soc_sizes:
-        X[:, _block_tails(basis)] *= -1.0
-    return X
 
 
 def _gauge_answer(W, basis, v, sol):
@@ -151,8 +82,8 @@ def _support(W, basis, U):
 def _check_gauges(W, basis, V, X, U):
     """Numpy check of the gauge programs' answers x_j for the rows v_j of V.
 
-    x_j passes when W x_j = v_j to 1e-6·(1 + ‖v_j‖∞), its cone slacks are
-    ≥ −1e-7·(1 + ‖v_j‖∞) and Σ normal(x_j) = γ_j > 0; then t_j = 1/γ_j.
+    x_j passes when W x_j = v_j to `RESIDUAL_TOL`·(1 + ‖v_j‖∞), its cone
+    slacks are ≥ −`SLACK_TOL`·(1 + ‖v_j‖∞) and Σ normal(x_j) = γ_j > 0; then t_j = 1/γ_j.
     With dual answers u_j (rows of U, or None), the gauge's dual gives
     γ(v_j) ≥ u_j·v_j / h(u_j) for every u_j with h(u_j) > 0 (h: `_support`),
     so t_j ≤ h(u_j) / (u_j·v_j) =: t_j⁺ whatever the solver's accuracy.
@@ -166,7 +97,7 @@ def _check_gauges(W, basis, V, X, U):
     residual = np.sqrt(np.einsum("ij,ij->i", R, R))
     slacks = X if not basis.soc_sizes and basis.n_nonneg == X.shape[1] else _row_slacks(X, basis)
     slack = slacks.min(axis=1, initial=0.0)
-    ok = (total > 0) & (residual <= 1e-6 * scale) & (slack >= -1e-7 * scale)
+    ok = (total > 0) & (residual <= RESIDUAL_TOL * scale) & (slack >= -SLACK_TOL * scale)
     with np.errstate(divide="ignore", invalid="ignore"):
         t = np.where(ok, 1.0 / np.where(ok, total, 1.0), np.nan)
         upper = np.full(V.shape[0], np.inf)
@@ -201,7 +132,7 @@ def _origin_inside(T):
     """
     k, d = T.shape
     if 2 * d <= k and _symmetric(T):
-        sv = _singular_values(T)
+        sv = singular_values(T)
         if sv[-1] > 1e-9 * sv[0]:
             return True
     try:
@@ -228,7 +159,7 @@ def task_resistance(contacts, task_vertices, cone="exact", center=None, scale=No
         γ(v) = max {v·u : h(u) ≤ 1},   h(u) = max {u·W x : x ∈ K, Σ normal ≤ 1}
              = max(0, max_generators w_e·u, max_SOC blocks g₀·u + ‖G_aᵀu‖)
 
-    (`_polar_program`: d_w variables, one row per column of W), whose
+    (`closure.programs.polar_program`: d_w variables, one row per column of W), whose
     programs for the different vertices differ only in q = −v_j: one
     prepared solver answers them all (DAQP for LPs when installed, which
     re-solves warm from the last active set; otherwise the default
@@ -285,11 +216,11 @@ def task_resistance(contacts, task_vertices, cone="exact", center=None, scale=No
         bound above (inf for vertices settled on the gauge program).
         ``details["backend"]`` is the backend of the polar programs.
     """
-    g = _Grasp(contacts, cone, center, scale, solver)
-    return _task_resistance(g, task_vertices, method)
+    g = MetricContext(contacts, cone, center, scale, solver)
+    return task_resistance_of(g, task_vertices, method)
 
 
-def _task_resistance(g, task_vertices, method="lp"):
+def task_resistance_of(g, task_vertices, method="lp"):
     if method not in ("lp", "hull"):
         raise ValueError(f"method must be 'lp' or 'hull', got {method!r}")
     d = g.contacts.dim
@@ -322,17 +253,6 @@ def _task_resistance(g, task_vertices, method="lp"):
     return g.score(value, "task_resistance", **details)
 
 
-#: backend settings for the per-vertex solves, tried first (the answers are
-#: re-checked in numpy, and re-solved with the backend's defaults when they fail):
-#: Clarabel's iterative refinement costs ~40% of these tiny solves and changes
-#: their values by ~1e-11 (measured in benchmarks/metrics_speed.py); presolve
-#: must be off for the pooled solver to take new A's by `update`, and
-#: equilibration is off as for force_closure's pooled solvers (the columns are
-#: already normalised: unit normal components, torques over ρ)
-_FAST_OPTIONS = {"clarabel": {"iterative_refinement_enable": False, "equilibrate_enable": False,
-                              "presolve_enable": False}}
-
-
 def _polar_answers(W, basis, V, sols):
     """(t, t_upper) of the polar programs' answers for the rows of V; nan where one fails.
 
@@ -348,7 +268,7 @@ def _polar_answers(W, basis, V, sols):
     good = [j for j, s in enumerate(sols)
             if s.status.is_optimal and s.x is not None and s.y is not None]
     if good:
-        X = _polar_weights([sols[j].y for j in good], basis)
+        X = polar_weights([sols[j].y for j in good], basis)
         U = np.array([sols[j].x for j in good])
         t, ok, up = _check_gauges(W, basis, V[good], X, U)
         idx = np.asarray(good)[ok]
@@ -366,46 +286,30 @@ def _polar_answers(W, basis, V, sols):
 
 
 def _polar_backend(kind, solver, entries):
-    """The backend of the polar programs: the user's, else DAQP for LPs when installed.
+    """The backend of the polar programs: the user's, else DAQP for LPs it takes.
 
-    DAQP (an active-set method on dense data) solves these d_w-variable LPs
-    exactly in ~7 µs where an interior-point solver needs ~55 µs
-    (benchmarks/metrics_speed.py); SOCPs, and LPs whose A (`entries`
-    numbers) is beyond what DAQP takes dense, go to the default backend.
+    DAQP (a dual active-set method on dense data, re-solved warm from the
+    last active set) solves these d_w-variable LPs exactly and several times
+    faster than an interior-point method (benchmarks/README.md,
+    metrics_speed); SOCPs, and LPs whose A (`entries` numbers) is beyond
+    what DAQP takes dense, go to the default backend.
     """
     if solver is not None:
         return solver
-    if kind is solvers.ProgramClass.LP and _has_daqp():
-        from solvers.daqp_ import MAX_DENSE_ENTRIES
-
-        if entries <= MAX_DENSE_ENTRIES:
-            return "daqp"
+    if kind is solvers.ProgramClass.LP and solvers.accepts("daqp", kind, entries):
+        return "daqp"
     return solvers.default_backend(kind)
-
-
-@lru_cache(maxsize=1)
-def _has_daqp():
-    try:
-        solvers.get_backend("daqp")
-    except solvers.SolverError:
-        return False
-    return True
-
-
-#: prepared polar-program solvers, shared by grasps of one structure (only A's
-#: numbers and q change between them; see `closure.analysis._pooled_margin`)
-_POLAR_POOL = solvers.PreparedPool(size=16, per_key=2)
 
 
 def _gauge_values(g, V):
     """t_j = 1/γ(v_j) for the rows of V, on one prepared solver; (t, backend, t_upper).
 
-    Every vertex's polar program (`_polar_program`, only q = −v_j changes)
+    Every vertex's polar program (`polar_program`, only q = −v_j changes)
     is solved first, on a solver shared with the grasps of the same
     structure, and all answers are checked together (`_polar_answers`).
     A vertex whose answer fails is re-solved with the first backend's
     default settings, then on the gauge program itself by the backends of
-    `_backend_order`, the infeasible case settled by its Farkas certificate
+    `closure.solving.backend_order`, the infeasible case settled by its Farkas certificate
     (`_gauge_answer`). The rows are scaled to ‖v‖∞ = 1 for the solves.
     """
     size = np.abs(V).max(axis=1)
@@ -424,21 +328,17 @@ def _unit_gauge_values(g, V):
     d_w = W.shape[0]
     kind = solvers.ProgramClass.LP if basis.is_polyhedral else solvers.ProgramClass.SOCP
     first = _polar_backend(kind, g.solver, W.size)
-    key = (first, d_w, basis.normal.tobytes(), basis.n_nonneg, basis.soc_sizes)
-    prepared = _POLAR_POOL.take(key)
-    if prepared is None:
-        prepared = solvers.prepare(_polar_program(W, basis), first,
-                                   **_FAST_OPTIONS.get(first, {}))
-        sols = prepared.solve_many(q=-V)
-    else:
-        sols = prepared.solve_many(q=-V, A=_polar_values(W, basis))
-    _POLAR_POOL.give(key, prepared)
+    key = (first, polar_structure(W, basis))
+    prepared, fresh = take(POLAR_POOL, key, lambda: polar_program(W, basis), first, {})
+    sols = (prepared.solve_many(q=-V) if fresh
+            else prepared.solve_many(q=-V, A=polar_values(W, basis)))
+    POLAR_POOL.give(key, prepared)
     out, upper = _polar_answers(W, basis, V, sols)
     missing = np.flatnonzero(np.isnan(out))
     if missing.size:
-        polar = _polar_program(W, basis)
-        program = _gauge_program(W, basis)
-        order = [name for name in _backend_order(program.kind, g.solver)
+        polar = polar_program(W, basis)
+        program = gauge_program(W, basis)
+        order = [name for name in backend_order(program.kind, g.solver)
                  if program.kind in solvers.get_backend(name).classes]
         for j in missing:
             v = V[j]
@@ -482,11 +382,11 @@ def min_force_for(contacts, wrench, cone="exact", center=None, scale=None, solve
         m·g at the centre of mass is (m g, 0) with center = the centre of
         mass. Independent of ρ.
     """
-    g = _Grasp(contacts, cone, center, scale, solver)
-    return _min_force_for(g, wrench)
+    g = MetricContext(contacts, cone, center, scale, solver)
+    return min_force_for_of(g, wrench)
 
 
-def _min_force_for(g, wrench):
+def min_force_for_of(g, wrench):
     res = equilibrium(g.contacts, wrench, g.cone, objective="max_normal", solver=g.solver,
                       center=g.center, scale=g.scale)
     if not res.feasible:

@@ -19,11 +19,18 @@ mesh edges) are never candidates: every sample stays a relative distance
 [0, 0, 1, 1, 2, 2, 3, 3]
 >>> cs.normals[0].tolist()
 [0.0, 1.0]
+
+Modules: `base` (the `Shape` class and input checks), `sampling` (how
+samples are shared among parts and spread), `planar`, `spatial`, `cloud`
+(point clouds), `mesh` (triangle meshes, with trimesh), and `distance`
+(planar distances and inside tests). The name ``closure.shapes.mesh`` is the
+`mesh` constructor; its module is imported as ``from closure.shapes.mesh
+import Mesh``.
 """
 
-
 from .base import Shape
-from .clouds import Mesh, PointCloud, mesh, point_cloud
+from .cloud import PointCloud, point_cloud
+from .mesh import Mesh, mesh
 from .planar import Disc, Ellipse, Polygon, disc, ellipse, polygon
 from .spatial import Box, Cylinder, Sphere, box, cylinder, sphere
 

@@ -1,20 +1,38 @@
-"""The `Shape` base class and the sampling helpers every shape uses."""
+"""The `Shape` base class and the input checks every shape uses."""
 
 from __future__ import annotations
 
 import numbers
+from collections.abc import Callable, Iterable
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..contacts import ContactSet
 
-_GOLDEN_ANGLE = np.pi * (3.0 - np.sqrt(5.0))
-_PLASTIC = 1.32471795724474602596
 _DEFAULT_MARGIN = 1e-3
 
 
-# --------------------------------------------------------------------------- helpers
-def _positive(value, name):
+def positive_float(value: Any, name: str) -> float:
+    """``float(value)``, checked to be finite and > 0.
+
+    Parameters
+    ----------
+    value : number
+        The value to check.
+    name : str
+        The argument's name, for the error message.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ValueError
+        Naming `name`, if value is not a number, not finite or <= 0.
+    """
     try:
         x = float(value)
     except (TypeError, ValueError):
@@ -24,7 +42,24 @@ def _positive(value, name):
     return x
 
 
-def _array(value, name, shape_text):
+def float_array(value: ArrayLike, name: str, shape_text: str) -> np.ndarray:
+    """A new float array holding value; its shape and finiteness are the caller's to check.
+
+    Parameters
+    ----------
+    value : array_like
+        The input.
+    name : str
+        The argument's name, for the error message.
+    shape_text : str
+        The expected shape, for the error message, e.g. ``"(k, 2)"``.
+
+    Raises
+    ------
+    ValueError
+        "`name` must be a `shape_text` array of numbers", if value does not
+        convert to a float array (ragged, strings, objects).
+    """
     try:
         arr = np.array(value, dtype=float)
     except (TypeError, ValueError):
@@ -32,51 +67,13 @@ def _array(value, name, shape_text):
     return arr
 
 
-def _frozen(arr):
+def frozen(arr: ArrayLike) -> np.ndarray:
+    """A read-only float copy of arr (shapes' arrays are immutable, like the shapes)."""
     arr = np.array(arr, dtype=float)
     arr.flags.writeable = False
     return arr
 
 
-def _apportion(n, weights):
-    """Integer counts summing to n, proportional to weights (largest remainder)."""
-    quota = n * weights / weights.sum()
-    counts = np.floor(quota).astype(int)
-    rest = int(n - counts.sum())
-    if rest > 0:
-        counts[np.argsort(counts - quota, kind="stable")[:rest]] += 1
-    return counts
-
-
-def _runs(counts):
-    """For pieces with the given counts: (piece of each sample, index within its piece)."""
-    piece = np.repeat(np.arange(len(counts)), counts)
-    start = np.cumsum(counts) - counts
-    return piece, np.arange(piece.size) - start[piece]
-
-
-def _grid_cells(sides, counts):
-    """Cells (F, 2) of per-face grids with about counts[f] cells of side ≈ h_f = √(area_f / counts_f).
-
-    The shorter side gets c = max(1, round(side / h_f)) cells, the longer one
-    max(1, round(counts_f / c)), so each face is within c/2 of its count.
-    """
-    counts = np.asarray(counts)
-    short = sides.argmin(axis=1)
-    rows = np.arange(len(sides))
-    h = np.sqrt(sides.prod(axis=1) / np.maximum(counts, 1))
-    cells = np.empty(sides.shape, dtype=int)
-    cells[rows, short] = np.maximum(1, np.round(sides[rows, short] / h))
-    cells[rows, 1 - short] = np.maximum(1, np.round(counts / cells[rows, short]))
-    return np.where(counts[:, None] > 0, cells, 0)
-
-
-def _inset(u, margin):
-    """Map u ∈ [0, 1] to margin + (1 − 2·margin)·u, clear of both ends."""
-    return margin + (1.0 - 2.0 * margin) * u
-
-
-# --------------------------------------------------------------------------- base class
 class Shape:
     """A rigid object's boundary, sampled into candidate contacts.
 
@@ -98,8 +95,12 @@ class Shape:
     n_parts: int
     _count_required = True
 
-    def sample_boundary(self, n=None, spacing=None, friction=0.0, model="auto", torsion=0.0,
-                        seed=None, where=None, margin=_DEFAULT_MARGIN, return_labels=False):
+    def sample_boundary(self, n: int | None = None, spacing: float | None = None,
+                        friction: ArrayLike = 0.0, model: str | ArrayLike = "auto",
+                        torsion: ArrayLike = 0.0, seed: int | np.random.Generator | None = None,
+                        where: Iterable[int] | Callable[[np.ndarray], np.ndarray] | None = None,
+                        margin: float = _DEFAULT_MARGIN, return_labels: bool = False
+                        ) -> ContactSet | tuple[ContactSet, np.ndarray]:
         """Candidate contacts on the boundary, with inward unit normals.
 
         Parameters
@@ -145,7 +146,7 @@ class Shape:
                 raise ValueError(f"n must be an integer >= 1, got {n!r}")
             n = int(n)
         if spacing is not None:
-            spacing = _positive(spacing, "spacing")
+            spacing = positive_float(spacing, "spacing")
         try:
             margin = float(margin)
         except (TypeError, ValueError):
@@ -189,7 +190,7 @@ class Shape:
     def _sample(self, n, spacing, parts, rng, margin):
         raise NotImplementedError
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         c = ", ".join(f"{x:.4g}" for x in self.centroid)
         return f"{type(self).__name__}({self._describe()}, centroid=({c}), size={self.size:.4g})"
 

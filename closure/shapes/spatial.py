@@ -3,21 +3,31 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .base import (_GOLDEN_ANGLE, Shape, _apportion, _array, _frozen, _grid_cells, _inset,
-                   _positive, _runs)
+from .base import Shape, float_array, frozen, positive_float
 from .planar import Polygon
+from .sampling import GOLDEN_ANGLE, apportion, grid_cells, inset, runs
 
 
-def box(sizes):
+def box(sizes: ArrayLike) -> Polygon | Box:
     """A rectangle (2 sizes) or a box (3 sizes), centred at the origin, axis-aligned.
 
     2 sizes (w, h): a `Polygon` with counter-clockwise vertices (−w/2, −h/2),
     (w/2, −h/2), (w/2, h/2), (−w/2, h/2); edges 0 bottom, 1 right, 2 top, 3 left.
     3 sizes: a `Box`; face 2k is at x_k = −s_k/2 and face 2k + 1 at x_k = +s_k/2
     (0: −x, 1: +x, 2: −y, 3: +y, 4: −z, 5: +z).
+
+    Parameters
+    ----------
+    sizes : (2,) or (3,) array_like
+        The side lengths, finite and > 0.
+
+    Returns
+    -------
+    Polygon or Box
     """
-    s = _array(sizes, "sizes", "(2,) or (3,)")
+    s = float_array(sizes, "sizes", "(2,) or (3,)")
     if s.shape not in ((2,), (3,)):
         raise ValueError(f"sizes must hold 2 (rectangle) or 3 (box) side lengths, got shape {s.shape}")
     if not np.isfinite(s).all() or (s <= 0).any():
@@ -34,19 +44,29 @@ class Box(Shape):
     Face 2k lies at x_k = −s_k/2 (inward normal +e_k), face 2k + 1 at
     x_k = +s_k/2 (inward normal −e_k): 0 −x, 1 +x, 2 −y, 3 +y, 4 −z, 5 +z.
     Even samples: n is shared among the faces by area, and each face carries
-    a grid of about its share (see `_grid_cells`); spacing h: ⌈side/h⌉ cells
-    along each side.
+    a grid of about its share (see `closure.shapes.sampling.grid_cells`);
+    spacing h: ⌈side/h⌉ cells along each side.
+
+    Parameters
+    ----------
+    sizes : (3,) array_like
+        The side lengths s, finite and > 0.
+
+    Attributes
+    ----------
+    sizes : (3,) array
+        s; the size (torque scale) is the half-diagonal ‖s‖/2.
     """
 
     dim = 3
     n_parts = 6
 
-    def __init__(self, sizes):
-        s = _array(sizes, "sizes", "(3,)")
+    def __init__(self, sizes: ArrayLike) -> None:
+        s = float_array(sizes, "sizes", "(3,)")
         if s.shape != (3,) or not np.isfinite(s).all() or (s <= 0).any():
             raise ValueError(f"sizes must be 3 finite side lengths > 0, got {np.asarray(sizes).tolist()}")
-        self.sizes = _frozen(s)
-        self.centroid = _frozen(np.zeros(3))
+        self.sizes = frozen(s)
+        self.centroid = frozen(np.zeros(3))
         self.size = float(np.linalg.norm(s) / 2)
         axes = np.arange(6) // 2
         self._along = np.array([[a for a in range(3) if a != k] for k in axes])
@@ -57,9 +77,9 @@ class Box(Shape):
         if rng is None:
             sides = self.sizes[self._along[parts]]
             cells = (np.ceil(sides / spacing).astype(int) if spacing is not None
-                     else _grid_cells(sides, _apportion(n, areas)))
+                     else grid_cells(sides, apportion(n, areas)))
             counts = cells.prod(axis=1)
-            piece, j = _runs(counts)
+            piece, j = runs(counts)
             nu = cells[piece, 0]
             uv = np.stack([(j % nu + 0.5) / nu, (j // nu + 0.5) / cells[piece, 1]], axis=1)
         else:
@@ -73,7 +93,7 @@ class Box(Shape):
         rows = np.arange(k)
         points[rows, axis] = sign * self.sizes[axis] / 2
         along = self._along[face]
-        points[rows[:, None], along] = self.sizes[along] * (_inset(uv, margin) - 0.5)
+        points[rows[:, None], along] = self.sizes[along] * (inset(uv, margin) - 0.5)
         normals = np.zeros((k, 3))
         normals[rows, axis] = -sign
         return points, normals, face
@@ -86,14 +106,25 @@ class Sphere(Shape):
     """The sphere of radius r centred at the origin; one part (0).
 
     Even samples: the Fibonacci sphere z_j = 1 − (2j + 1)/n, φ_j = j·π(3 − √5).
+    Random samples: normalised standard normal vectors (uniform on the sphere).
+
+    Parameters
+    ----------
+    radius : float
+        r > 0.
+
+    Attributes
+    ----------
+    radius : float
+        r.
     """
 
     dim = 3
     n_parts = 1
 
-    def __init__(self, radius):
-        self.radius = _positive(radius, "radius")
-        self.centroid = _frozen(np.zeros(3))
+    def __init__(self, radius: float) -> None:
+        self.radius = positive_float(radius, "radius")
+        self.centroid = frozen(np.zeros(3))
         self.size = self.radius
 
     def _sample(self, n, spacing, parts, rng, margin):
@@ -102,7 +133,7 @@ class Sphere(Shape):
             j = np.arange(m)
             z = 1.0 - (2 * j + 1) / m
             r = np.sqrt(1.0 - z * z)
-            d = np.stack([r * np.cos(j * _GOLDEN_ANGLE), r * np.sin(j * _GOLDEN_ANGLE), z], axis=1)
+            d = np.stack([r * np.cos(j * GOLDEN_ANGLE), r * np.sin(j * GOLDEN_ANGLE), z], axis=1)
         else:
             d = rng.normal(size=(m, 3))
             d /= np.linalg.norm(d, axis=1, keepdims=True)
@@ -117,16 +148,27 @@ class Cylinder(Shape):
 
     Parts: 0 the side (inward normal −(cos θ, sin θ, 0)), 1 the bottom cap
     z = −h/2 (normal +e_z), 2 the top cap z = +h/2 (normal −e_z); the rims are
-    excluded. Even samples: a θ–z grid on the side, a sunflower on each cap.
+    excluded. Even samples: a θ–z grid on the side, a sunflower on each cap
+    (radius r(1 − margin)√((j + ½)/n_cap), angle j·π(3 − √5)).
+
+    Parameters
+    ----------
+    radius, height : float
+        r > 0 and h > 0.
+
+    Attributes
+    ----------
+    radius, height : float
+        r and h; the size (torque scale) is √(r² + (h/2)²).
     """
 
     dim = 3
     n_parts = 3
 
-    def __init__(self, radius, height):
-        self.radius = _positive(radius, "radius")
-        self.height = _positive(height, "height")
-        self.centroid = _frozen(np.zeros(3))
+    def __init__(self, radius: float, height: float) -> None:
+        self.radius = positive_float(radius, "radius")
+        self.height = positive_float(height, "height")
+        self.centroid = frozen(np.zeros(3))
         self.size = float(np.hypot(self.radius, self.height / 2))
         r, h = self.radius, self.height
         self._areas = np.array([2 * np.pi * r * h, np.pi * r * r, np.pi * r * r])
@@ -137,8 +179,8 @@ class Cylinder(Shape):
         if rng is None:
             if n is not None:
                 counts = np.zeros(3, dtype=int)
-                counts[parts] = _apportion(n, areas)
-                grid = _grid_cells(np.array([[2 * np.pi * r, H]]), counts[:1])[0]
+                counts[parts] = apportion(n, areas)
+                grid = grid_cells(np.array([[2 * np.pi * r, H]]), counts[:1])[0]
                 caps = counts[1:]
             else:
                 grid = (int(np.ceil(2 * np.pi * r / spacing)), int(np.ceil(H / spacing))) if 0 in parts else (0, 0)
@@ -148,9 +190,9 @@ class Cylinder(Shape):
             th = 2 * np.pi * (j % grid[0]) / max(grid[0], 1)
             zu = (j // max(grid[0], 1) + 0.5) / max(grid[1], 1)
             cap_label = np.repeat([1, 2], caps)
-            _, jj = _runs(caps)
+            _, jj = runs(caps)
             rad = r * (1 - margin) * np.sqrt((jj + 0.5) / caps[cap_label - 1].clip(1))
-            ang = jj * _GOLDEN_ANGLE
+            ang = jj * GOLDEN_ANGLE
         else:
             m = n if n is not None else int(np.ceil(areas.sum() / spacing ** 2))
             label = np.sort(parts[rng.choice(len(parts), size=m, p=areas / areas.sum())])
@@ -161,7 +203,7 @@ class Cylinder(Shape):
             rad = r * (1 - margin) * np.sqrt(u[~side, 0])
             ang = 2 * np.pi * u[~side, 1]
         c, s = np.cos(th), np.sin(th)
-        side_points = np.stack([r * c, r * s, H * (_inset(zu, margin) - 0.5)], axis=1)
+        side_points = np.stack([r * c, r * s, H * (inset(zu, margin) - 0.5)], axis=1)
         side_normals = np.stack([-c, -s, np.zeros_like(c)], axis=1)
         zsign = np.where(cap_label == 1, -1.0, 1.0)
         zero = np.zeros_like(rad)
@@ -174,11 +216,14 @@ class Cylinder(Shape):
         return f"radius={self.radius:.4g}, height={self.height:.4g}"
 
 
-def sphere(radius):
-    """The sphere of the given radius centred at the origin."""
+def sphere(radius: float) -> Sphere:
+    """The sphere of the given radius (> 0) centred at the origin; one part (0)."""
     return Sphere(radius)
 
 
-def cylinder(radius, height):
-    """The solid cylinder of the given radius and height, axis z, centred at the origin."""
+def cylinder(radius: float, height: float) -> Cylinder:
+    """The solid cylinder of the given radius and height (> 0), axis z, centred at the origin.
+
+    Parts: 0 the side, 1 the bottom cap (z = −h/2), 2 the top cap (z = +h/2).
+    """
     return Cylinder(radius, height)

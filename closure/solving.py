@@ -1,0 +1,71 @@
+"""How closure hands its programs to the solvers: backend order and pooled solvers.
+
+The one home of the toolkit's solver-reuse policy:
+
+- `backend_order`: the requested (or default) backend of a program class,
+  then up to two direct backends to retry with when an answer fails its
+  certificate check (`solvers.fallback_order`);
+- `FAST_SETTINGS`: the settings of the pooled solvers, per backend;
+- `MARGIN_POOL` and `POLAR_POOL`: prepared solvers shared by the grasps of one
+  program structure (only the numbers of A, b or q change between them), per
+  thread, through `take` and `PreparedPool.give`.
+"""
+
+from __future__ import annotations
+
+import solvers
+
+#: Settings of the pooled solvers, per backend. The pooled programs' columns
+#: are normalised (unit normal forces, torques over ρ), so equilibration is
+#: off, which also makes a reused solver's answer the same, to the last bit,
+#: as a fresh one's with these settings whatever grasp it was made for;
+#: presolve is off so that Clarabel accepts data updates; iterative
+#: refinement is off, which costs no accuracy on these programs (checked on
+#: thousands of random grasps against solves at 1e-11, and every answer is
+#: re-checked in numpy anyway) and detects infeasibility more reliably.
+#: Tolerances are the backend's defaults (or the user's).
+FAST_SETTINGS = {"clarabel": {"presolve_enable": False, "equilibrate_enable": False,
+                              "iterative_refinement_enable": False}}
+
+#: programs with more columns than this get a fresh solver every time
+REUSE_MAX_COLUMNS = 1000
+
+#: prepared margin-program solvers (`closure.analysis.force_closure`)
+MARGIN_POOL = solvers.PreparedPool(size=16, per_key=2)
+#: prepared polar-program solvers (`closure.metrics.task_resistance`)
+POLAR_POOL = solvers.PreparedPool(size=16, per_key=2)
+
+
+def backend_order(kind: solvers.ProgramClass, solver: str | None) -> tuple[str, ...]:
+    """The requested (or default) backend for `kind`, then up to two direct ones to retry."""
+    return solvers.fallback_order(kind, solver, 3)
+
+
+def options_key(options: dict) -> tuple | None:
+    """A hashable key of solver options (part of a pool key), or None when they have none."""
+    if not options:
+        return ()
+    try:
+        key = tuple(sorted(options.items()))
+        hash(key)
+    except TypeError:
+        return None
+    return key
+
+
+def take(pool: solvers.PreparedPool, key, build, backend: str, options: dict):
+    """A prepared solver of ``key`` from the pool, else a new one; returns (prepared, fresh).
+
+    A new one is ``solvers.prepare(build(), backend)`` with the backend's
+    `FAST_SETTINGS` under the user's options. Give it back with
+    ``pool.give(key, prepared)`` after solving.
+    """
+    prepared = pool.take(key)
+    if prepared is not None:
+        return prepared, False
+    settings = {**FAST_SETTINGS.get(backend, {}), **options}
+    return solvers.prepare(build(), backend, **settings), True
+
+
+__all__ = ["FAST_SETTINGS", "REUSE_MAX_COLUMNS", "MARGIN_POOL", "POLAR_POOL", "backend_order",
+           "options_key", "take"]
