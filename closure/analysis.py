@@ -12,7 +12,6 @@ total) by at most `MARGIN_CHECK`·(1 + |s|).
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
@@ -29,6 +28,7 @@ from .rank import wrench_rank
 from .results import ClosureResult, EquilibriumResult
 from .solving import FAST_SETTINGS, MARGIN_POOL, REUSE_MAX_COLUMNS, backend_order, options_key, take
 from .tolerances import CERT_TOL, MARGIN_CHECK
+from .validation import real_number
 from .wrenches import grasp_arrays
 
 
@@ -42,15 +42,7 @@ def setup(contacts: ContactSet, cone, center=None, scale=None):
 
 def check_tol(tol) -> float:
     """The margin threshold as a float; ValueError unless a finite number >= 0."""
-    if isinstance(tol, (bool, np.bool_, str, bytes)):
-        raise ValueError(f"tol must be a finite number >= 0, got {tol!r}")
-    try:
-        value = float(tol)
-    except (TypeError, ValueError):
-        raise ValueError(f"tol must be a finite number >= 0, got {tol!r}") from None
-    if not math.isfinite(value) or value < 0:
-        raise ValueError(f"tol must be a finite number >= 0, got {tol!r}")
-    return value
+    return real_number(tol, "tol", 0.0)
 
 
 def contact_forces(contacts: ContactSet, basis: ConeBasis, weights: np.ndarray

@@ -6,6 +6,13 @@
 >>> solvers.solve(prog).status
 <Status.OPTIMAL: 'optimal'>
 
+The program: `ConicProgram` with its cones `Zero`, `NonNeg` and `SOC`; its
+answer: `Solution` and `Status`. The backends: `solve` and `prepare` (the
+`Backend` and `PreparedSolver` behind them), `available_backends`,
+`backends_for`, `default_backend`, `fallback_order`, `accepts`, `is_direct`
+and `get_backend`. Failures: `SolverError`; malformed input: `InputError`
+(a ValueError).
+
 This package knows nothing about grasps; `closure` imports it, never the reverse.
 """
 

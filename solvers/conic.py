@@ -241,8 +241,6 @@ class ConicProgram:
         self.q, self.A, self.b, self.cones, self.P, self.integer = q, A, b, tuple(cones), P, integer
         return self
 
-    _trusted = from_trusted
-
     def cached(self, key: str, make: Callable[[], _T]) -> _T:
         """``make()`` computed once per program and kept under `key`.
 

@@ -191,10 +191,10 @@ def fallback_order(kind: ProgramClass | str, first: str | None = None,
 
 @lru_cache(maxsize=256)
 def _installed_backend(name):
-    """`get_backend(name)`, or None when it is unknown or not installed."""
+    """`get_backend(name)`, or None when it is unknown, not installed or fails to import."""
     try:
         return get_backend(name)
-    except SolverError:
+    except (SolverError, ImportError):
         return None
 
 

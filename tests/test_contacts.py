@@ -299,3 +299,25 @@ def test_soft_model_in_the_plane():
         ContactSet(GOOD_P, GOOD_N, friction=0.5, model="soft", torsion=0.1)
     with pytest.raises(ValueError, match="model"):
         ContactSet(GOOD_P, GOOD_N, friction=0.5, model=["hard", "soft"])
+
+
+def test_check_reference_is_the_one_validator_of_c_and_rho():
+    from closure.contacts import check_reference
+
+    c, rho = check_reference([1, 2], 3, 2)
+    assert np.array_equal(c, [1.0, 2.0]) and not c.flags.writeable and rho == 3.0
+    assert check_reference(None, None, 3) == (None, None)
+    for bad in ([1, 2, 3], [np.nan, 0.0], "ab"):
+        with pytest.raises(ValueError, match="center"):
+            check_reference(bad, None, 2)
+    for bad in (0.0, -1.0, np.inf, np.nan, "2", True, [1.0]):
+        with pytest.raises(ValueError, match="scale"):
+            check_reference(None, bad, 2)
+
+
+def test_model_is_deprecated_for_model_codes():
+    cs = ContactSet([[0, 0], [1, 0]], [[1, 0], [-1, 0]], friction=[0.0, 0.5])
+    assert np.array_equal(cs.model_codes, [0, 1])
+    assert list(cs.models) == ["frictionless", "hard"]
+    with pytest.warns(DeprecationWarning, match="model_codes"):
+        assert np.array_equal(cs.model, cs.model_codes)

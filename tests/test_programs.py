@@ -168,3 +168,62 @@ def test_sum_squares_hessian_pattern_is_structural():
             F[3 * basis.owner[j]: 3 * basis.owner[j] + 3, j] = basis.forces[j]
         np.testing.assert_allclose(P.toarray(), 2 * F.T @ F, atol=1e-14)
     assert len(patterns) == 1
+
+
+# ----------------------------------------------------------------- actuated joints (chains)
+def test_equilibrium_program_rows_with_actuators_by_hand():
+    # Variables z = (x, τ, t). The program's rows, A z + s = b with s in the cones, must be
+    #   W x + E τ + w = 0                         (Zero, d_w rows)
+    #   x ∈ K                                      (−x + s = 0: the cone rows)
+    #   τ_j ≤ T_j and −τ_j ≤ T_j for finite T_j    (NonNeg)
+    #   Σ_{columns of contact i} normal_j x_j − t ≤ 0   ("max_normal", NonNeg)
+    from closure.programs import equilibrium_program
+
+    W, basis, _, _ = build(antipodal(0.5))
+    d_w, N = W.shape
+    E = np.array([[0.0, 1.0], [1.0, 0.0], [0.0, 0.0]])
+    T = np.array([2.0, np.inf])
+    w = np.array([0.1, -0.2, 0.3])
+    prog = equilibrium_program(W, basis, w, "max_normal", 2, actuators=E, torque_bounds=T)
+    rng = np.random.default_rng(0)
+    x, tau, t = rng.normal(size=N), rng.normal(size=2), rng.normal()
+    Az = prog.A @ np.r_[x, tau, t]
+    assert prog.n == N + 2 + 1 and prog.m == d_w + N + 2 + 2
+    assert np.allclose(Az[:d_w], W @ x + E @ tau) and np.allclose(prog.b[:d_w], -w)
+    assert np.allclose(Az[d_w:d_w + N], -x) and np.allclose(prog.b[d_w:d_w + N], 0.0)
+    # one bounded torque (T_0 = 2): two rows ±τ_0 ≤ 2
+    assert np.allclose(Az[d_w + N:d_w + N + 2], [tau[0], -tau[0]])
+    assert np.allclose(prog.b[d_w + N:d_w + N + 2], [2.0, 2.0])
+    normal_sums = np.bincount(basis.owner, weights=x * basis.normal, minlength=2)
+    assert np.allclose(Az[d_w + N + 2:], normal_sums - t)
+    assert np.allclose(prog.q, np.r_[np.zeros(N + 2), 1.0])
+
+
+def test_chain_equilibrium_program_is_the_equilibrium_program_with_joint_columns():
+    # a two-body chain: the actuated joint's generalized force is the unit vector of its row
+    # (row 3 + k for joint k), and an unbounded actuator adds no bound rows
+    from closure.programs import actuator_columns, chain_equilibrium_program, equilibrium_program
+
+    E = actuator_columns(5, np.array([False, True]))
+    assert E.shape == (5, 1) and np.array_equal(E.toarray()[:, 0], [0, 0, 0, 0, 1])
+    W, basis, _, _ = build(antipodal(0.5))
+    G = np.vstack([W, rng_rows(2, W.shape[1])])
+    load = np.arange(5.0)
+    chain = chain_equilibrium_program(G, basis, load, np.array([False, True]), np.array([np.inf]))
+    body = equilibrium_program(G, basis, load, actuators=E, torque_bounds=[np.inf])
+    assert chain.m == body.m == 5 + W.shape[1]
+    assert (chain.A != body.A).nnz == 0 and np.array_equal(chain.b, body.b)
+
+
+def rng_rows(k, n):
+    return np.random.default_rng(1).normal(size=(k, n))
+
+
+def test_chain_margin_program_drops_the_free_rows():
+    from closure.programs import chain_margin_program
+
+    W, basis, _, _ = build(antipodal(0.5))
+    G = np.vstack([W, rng_rows(2, W.shape[1])])
+    prog = chain_margin_program(G, basis, free_rows=[4])
+    want = margin_program(G[:4], basis)
+    assert (prog.A != want.A).nnz == 0 and np.array_equal(prog.b, want.b)

@@ -47,7 +47,8 @@ def test_polygon_bad_vertices(verts, match):
     (lambda: shapes.point_cloud(np.zeros((3, 2)), np.zeros((3, 3))), "normals"),
     (lambda: shapes.point_cloud(np.zeros((3, 2)), np.zeros((3, 2))), "nonzero"),
     (lambda: shapes.point_cloud(np.zeros(3), np.ones(3)), "points"),
-    (lambda: shapes.point_cloud([[0, 0], [1, 0]], [[1, 0], [1, 0]], centroid=[0, 0, 0]), "centroid"),
+    (lambda: shapes.point_cloud([[0, 0], [1, 0]], [[1, 0], [1, 0]], centroid=[0, 0, 0]),
+     "centroid"),
 ])
 def test_bad_shape_arguments(make, match):
     with pytest.raises(ValueError, match=match):

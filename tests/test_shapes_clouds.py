@@ -1,6 +1,6 @@
 """Tests of closure.shapes.clouds: the deprecated module that re-exports
-closure.shapes.cloud and closure.shapes.mesh (tested in test_shapes_cloud.py
-and test_shapes_mesh.py).
+closure.shapes.cloud and closure.shapes.meshes (tested in test_shapes_cloud.py
+and test_shapes_meshes.py).
 """
 
 import importlib

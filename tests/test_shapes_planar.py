@@ -105,7 +105,8 @@ def test_polygon_labels_are_the_edges_the_points_lie_on():
     assert np.allclose(d[np.arange(60), labels], 0.0, atol=1e-12)
     # the normal of edge i (v_i → v_{i+1}, counter-clockwise) is the edge turned left
     e = (np.roll(v, -1, axis=0) - v)[labels]
-    assert np.allclose(cs.normals, np.stack([-e[:, 1], e[:, 0]], 1) / np.linalg.norm(e, axis=1)[:, None])
+    left = np.stack([-e[:, 1], e[:, 0]], 1)
+    assert np.allclose(cs.normals, left / np.linalg.norm(e, axis=1)[:, None])
 
 
 def test_polygon_even_counts_n_and_spacing():
@@ -140,8 +141,10 @@ def test_seed_determinism():
     assert np.array_equal(a.points, b.points) and np.array_equal(a.points, g.points)
     assert not np.array_equal(a.points, c.points)
     assert np.array_equal(poly.sample_boundary(n=50).points, poly.sample_boundary(n=50).points)
-    for sh in (shapes.sphere(1), shapes.cylinder(1, 2), shapes.box([1, 2, 3]), shapes.ellipse(2, 1)):
-        assert np.array_equal(sh.sample_boundary(n=40, seed=4).points, sh.sample_boundary(n=40, seed=4).points)
+    for sh in (shapes.sphere(1), shapes.cylinder(1, 2), shapes.box([1, 2, 3]),
+               shapes.ellipse(2, 1)):
+        assert np.array_equal(sh.sample_boundary(n=40, seed=4).points,
+                              sh.sample_boundary(n=40, seed=4).points)
 
 
 def test_where_edge_indices_for_fixture_planning():

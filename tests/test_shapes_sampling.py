@@ -11,7 +11,8 @@ from closure.shapes.sampling import GOLDEN_ANGLE, PLASTIC, apportion, grid_cells
 
 def test_constants():
     assert GOLDEN_ANGLE == pytest.approx(np.pi * (3 - np.sqrt(5)))  # 2.39996...
-    assert GOLDEN_ANGLE == pytest.approx(2 * np.pi * (1 - 1 / ((1 + np.sqrt(5)) / 2)))  # 2π(1 − 1/φ)
+    phi = (1 + np.sqrt(5)) / 2
+    assert GOLDEN_ANGLE == pytest.approx(2 * np.pi * (1 - 1 / phi))  # 2π(1 − 1/φ)
     assert PLASTIC ** 3 == pytest.approx(PLASTIC + 1)  # the real root of x³ = x + 1
 
 

@@ -345,3 +345,19 @@ def test_property_greedy_closed_and_irredundant_on_random_convex_polygons(poly, 
     assert irredundant(s.contacts)
     if mu == 0:
         assert 4 <= len(s) <= 6
+
+
+def test_synthesis_counts_say_what_they_count_and_iterations_is_deprecated():
+    # greedy: programs solved = support LPs (d_w + 1 = 4 simplex vertices) + closure tests;
+    # sparse: rounds of reweighting, and at least that many programs; milp: one MILP
+    cands = shapes.polygon([[0, 0], [3, 0], [3, 2], [0, 2]]).sample_boundary(n=60)
+    greedy = synthesize(cands, method="greedy")
+    assert greedy.solves >= 4 and greedy.rounds == 0 and greedy.nodes is None
+    sparse = synthesize(cands, method="sparse")
+    assert 1 <= sparse.rounds <= sparse.solves and sparse.nodes is None
+    milp = synthesize(cands, method="milp")
+    assert milp.solves == 1 and milp.rounds == 0
+    with pytest.warns(DeprecationWarning, match="solves, rounds or nodes"):
+        assert greedy.iterations == greedy.solves
+    with pytest.warns(DeprecationWarning):
+        assert sparse.iterations == sparse.rounds

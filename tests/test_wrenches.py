@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from closure import ContactSet, WrenchMatrix, wrench_matrix
+from closure import ContactSet, WrenchMatrix, examples, wrench_matrix
+from closure.wrenches import reference
 
 from closure_checks import (cross2, generator_wrenches, random_grasp, sort_columns, wrench_of)
 
@@ -222,3 +223,30 @@ def test_not_a_contact_set():
 def test_wrench_of_helper_agrees_with_library():
     # sanity of the test helper itself on one derived case (see test_spatial_frictionless...)
     assert np.allclose(wrench_of([0, 1, 0], [1, 0, 0], [0, 0, 0], 2.0), [1, 0, 0, 0, 0, -0.5])
+
+
+def test_grasp_arrays_chooses_the_path_in_one_place():
+    # all-hard spatial grasps take the compiled kernel when it is on (it also gives the Gram
+    # extremes of the rank screen); everything else, and the kernel switched off, numpy;
+    # both give the same reference, basis and W
+    from closure import kernels
+    from closure.wrenches import grasp_arrays
+
+    hard = examples.sphere_three(0.5)
+    numpy_hard = None
+    previous = kernels.set_enabled(False)
+    try:
+        numpy_hard = grasp_arrays(hard, "exact")
+    finally:
+        kernels.set_enabled(previous)
+    assert numpy_hard.gram is None
+    c, rho = reference(hard)
+    assert np.allclose(numpy_hard.center, c) and numpy_hard.scale == rho
+    if kernels.enabled():
+        compiled = grasp_arrays(hard, "exact")
+        lam = np.linalg.eigvalsh(compiled.W @ compiled.W.T)
+        assert np.allclose(compiled.gram, (lam[0], lam[-1]), rtol=1e-10, atol=1e-12)
+        assert np.allclose(compiled.W, numpy_hard.W, atol=1e-13)
+        assert np.array_equal(compiled.basis.owner, numpy_hard.basis.owner)
+    planar = examples.antipodal_square(0.5)
+    assert grasp_arrays(planar, "exact").gram is None

@@ -70,7 +70,11 @@ def equilibrium_program(W: np.ndarray, basis: ConeBasis, wrench: np.ndarray,
         t_rows = d_w + N + nb + np.arange(k, dtype=np.int32)
         blocks.append(sp.csc_matrix((-np.ones(k), (t_rows, np.zeros(k, dtype=np.int32))),
                                     shape=(m, 1)))
-    A = blocks[0] if len(blocks) == 1 else sp.hstack(blocks, format="csc")
+    if len(blocks) == 1:
+        A = blocks[0]
+    else:
+        A = sp.hstack(blocks, format="csc")
+        A.sort_indices()
     n_var = A.shape[1]
     b = np.zeros(m)
     b[:d_w] = -wrench

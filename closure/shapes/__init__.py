@@ -22,15 +22,13 @@ mesh edges) are never candidates: every sample stays a relative distance
 
 Modules: `base` (the `Shape` class and input checks), `sampling` (how
 samples are shared among parts and spread), `planar`, `spatial`, `cloud`
-(point clouds), `mesh` (triangle meshes, with trimesh), and `distance`
-(planar distances and inside tests). The name ``closure.shapes.mesh`` is the
-`mesh` constructor; its module is imported as ``from closure.shapes.mesh
-import Mesh``.
+(point clouds), `meshes` (triangle meshes, with trimesh), and `distance`
+(planar distances and inside tests).
 """
 
 from .base import Shape
 from .cloud import PointCloud, point_cloud
-from .mesh import Mesh, mesh
+from .meshes import Mesh, mesh
 from .planar import Disc, Ellipse, Polygon, disc, ellipse, polygon
 from .spatial import Box, Cylinder, Sphere, box, cylinder, sphere
 

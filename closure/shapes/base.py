@@ -159,11 +159,12 @@ class Shape:
         if predicate is not None:
             mask = np.asarray(predicate(points))
             if mask.shape != (points.shape[0],) or mask.dtype != bool:
-                raise ValueError(f"where(points) must return a boolean array of shape ({points.shape[0]},), "
-                                 f"got {mask.dtype} array of shape {mask.shape}")
+                raise ValueError(f"where(points) must return a boolean array of shape "
+                                 f"({points.shape[0]},), got {mask.dtype} array of shape "
+                                 f"{mask.shape}")
             points, normals, labels = points[mask], normals[mask], labels[mask]
-        contacts = ContactSet(points.reshape(-1, self.dim), normals.reshape(-1, self.dim), friction, model,
-                              torsion, center=self.centroid, scale=self.size)
+        contacts = ContactSet(points.reshape(-1, self.dim), normals.reshape(-1, self.dim), friction,
+                              model, torsion, center=self.centroid, scale=self.size)
         return (contacts, labels.astype(int)) if return_labels else contacts
 
     def _parse_where(self, where):
@@ -184,7 +185,8 @@ class Shape:
         bad = (labels < 0) | (labels >= self.n_parts)
         if bad.any():
             raise ValueError(f"where labels must lie in 0..{self.n_parts - 1} "
-                             f"({type(self).__name__} has {self.n_parts} parts), got {labels[bad][0]}")
+                             f"({type(self).__name__} has {self.n_parts} parts), "
+                             f"got {labels[bad][0]}")
         return np.unique(labels), None
 
     def _sample(self, n, spacing, parts, rng, margin):

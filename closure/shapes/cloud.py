@@ -40,7 +40,8 @@ class PointCloud(Shape):
                  centroid: ArrayLike | None = None) -> None:
         p = float_array(points, "points", "(k, 2) or (k, 3)")
         if p.ndim != 2 or p.shape[1] not in (2, 3) or p.shape[0] < 1:
-            raise ValueError(f"points must be a (k, 2) or (k, 3) array with k >= 1, got shape {p.shape}")
+            raise ValueError("points must be a (k, 2) or (k, 3) array with k >= 1, "
+                             f"got shape {p.shape}")
         if not np.isfinite(p).all():
             raise ValueError("points must be finite (no NaN or inf)")
         nrm = float_array(normals, "normals", f"{p.shape}")
@@ -50,7 +51,8 @@ class PointCloud(Shape):
             raise ValueError("normals must be finite (no NaN or inf)")
         lengths = np.linalg.norm(nrm, axis=1)
         if (lengths <= 1e-12).any():
-            raise ValueError(f"normals must be nonzero; normal {int(np.argmin(lengths))} has zero length")
+            raise ValueError(f"normals must be nonzero; normal {int(np.argmin(lengths))} "
+                             "has zero length")
         nrm = nrm / lengths[:, None]
         self.dim = p.shape[1]
         self.points = frozen(p)
@@ -60,7 +62,8 @@ class PointCloud(Shape):
         else:
             c = float_array(centroid, "centroid", f"({self.dim},)")
             if c.shape != (self.dim,) or not np.isfinite(c).all():
-                raise ValueError(f"centroid must be a finite point of shape ({self.dim},), got {c.shape}")
+                raise ValueError(f"centroid must be a finite point of shape ({self.dim},), "
+                                 f"got {c.shape}")
         self.centroid = frozen(c)
         self.size = float(np.linalg.norm(p - c, axis=1).max())
         if self.size <= 0:

@@ -21,6 +21,8 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+
+from ..validation import real_number
 from numpy.typing import ArrayLike
 
 from .base import float_array
@@ -103,13 +105,7 @@ def within(shape: Any, points: ArrayLike, distance: float) -> np.ndarray:
     (p,) bool array
         ``signed_gap(shape, points) <= distance``.
     """
-    try:
-        dist = float(distance)
-    except (TypeError, ValueError):
-        raise ValueError(f"distance must be a finite number >= 0, got {distance!r}") from None
-    if not np.isfinite(dist) or dist < 0:
-        raise ValueError(f"distance must be a finite number >= 0, got {distance!r}")
-    return signed_gap(shape, points) <= dist
+    return signed_gap(shape, points) <= real_number(distance, "distance", 0.0)
 
 
 def median_spacing(cloud: PointCloud | ArrayLike) -> float:
@@ -130,7 +126,8 @@ def median_spacing(cloud: PointCloud | ArrayLike) -> float:
     else:
         pts = float_array(cloud, "cloud", "(k, d)")
         if pts.ndim != 2:
-            raise ValueError(f"cloud must be a PointCloud or a (k, d) array of points, got shape {pts.shape}")
+            raise ValueError("cloud must be a PointCloud or a (k, d) array of points, "
+                             f"got shape {pts.shape}")
         if not np.isfinite(pts).all():
             raise ValueError("cloud must be finite (no NaN or inf)")
     k = len(pts)
@@ -151,7 +148,8 @@ def _outline(shape):
                          f"or a PointCloud, got {type(shape).__name__}")
     poly = float_array(outline(), "shape.outline()", "(m, 2)")
     if poly.ndim != 2 or poly.shape[1] != 2 or poly.shape[0] < 3:
-        raise ValueError(f"shape.outline() must return an (m, 2) array with m >= 3, got shape {poly.shape}")
+        raise ValueError("shape.outline() must return an (m, 2) array with m >= 3, "
+                         f"got shape {poly.shape}")
     if not np.isfinite(poly).all():
         raise ValueError("shape.outline() must be finite (no NaN or inf)")
     return poly
@@ -193,7 +191,8 @@ def _even_odd_inside(poly, points):
 
 
 def _polygon_distance(poly, points):
-    """(p,) distance to the nearest edge: ‖p − (a + t(b − a))‖, t = clip((p − a)·(b − a)/‖b − a‖², 0, 1)."""
+    """(p,) distance to the nearest edge a → b: ‖p − (a + t(b − a))‖,
+    t = clip((p − a)·(b − a)/‖b − a‖², 0, 1) (t = 0 for a zero-length edge)."""
     a = poly
     ab = np.roll(poly, -1, axis=0) - a
     ab2 = np.einsum("kd,kd->k", ab, ab)

@@ -53,7 +53,8 @@ class Polygon(Shape):
         self.edge_lengths = frozen(lengths)
         self.edge_normals = frozen(self.orientation * np.stack([-e[:, 1], e[:, 0]], axis=1)
                                     / lengths[:, None] + 0.0)
-        self.centroid = frozen(((v + np.roll(v, -1, axis=0)) * cross[:, None]).sum(axis=0) / (6 * area))
+        self.centroid = frozen(((v + np.roll(v, -1, axis=0)) * cross[:, None]).sum(axis=0)
+                               / (6 * area))
         self.size = float(np.linalg.norm(v - self.centroid, axis=1).max())
         self.n_parts = len(v)
         self.perimeter = float(lengths.sum())
@@ -105,7 +106,8 @@ def _validate_polygon(vertices):
     if (lengths <= 1e-12 * extent).any():
         i = int(np.argmin(lengths))
         raise ValueError(f"vertices must not repeat consecutively: vertex {i} equals vertex "
-                         f"{(i + 1) % len(v)} (do not close the polygon by repeating the first vertex)")
+                         f"{(i + 1) % len(v)} (do not close the polygon by repeating the first "
+                         "vertex)")
     area = 0.5 * (v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1]).sum()
     if abs(area) <= 1e-12 * extent ** 2:
         raise ValueError("vertices must enclose a nonzero area")

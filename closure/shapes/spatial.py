@@ -29,7 +29,8 @@ def box(sizes: ArrayLike) -> Polygon | Box:
     """
     s = float_array(sizes, "sizes", "(2,) or (3,)")
     if s.shape not in ((2,), (3,)):
-        raise ValueError(f"sizes must hold 2 (rectangle) or 3 (box) side lengths, got shape {s.shape}")
+        raise ValueError("sizes must hold 2 (rectangle) or 3 (box) side lengths, "
+                         f"got shape {s.shape}")
     if not np.isfinite(s).all() or (s <= 0).any():
         raise ValueError(f"sizes must be finite and > 0, got {s.tolist()}")
     if s.shape == (2,):
@@ -64,7 +65,8 @@ class Box(Shape):
     def __init__(self, sizes: ArrayLike) -> None:
         s = float_array(sizes, "sizes", "(3,)")
         if s.shape != (3,) or not np.isfinite(s).all() or (s <= 0).any():
-            raise ValueError(f"sizes must be 3 finite side lengths > 0, got {np.asarray(sizes).tolist()}")
+            raise ValueError("sizes must be 3 finite side lengths > 0, "
+                             f"got {np.asarray(sizes).tolist()}")
         self.sizes = frozen(s)
         self.centroid = frozen(np.zeros(3))
         self.size = float(np.linalg.norm(s) / 2)
@@ -183,9 +185,10 @@ class Cylinder(Shape):
                 grid = grid_cells(np.array([[2 * np.pi * r, H]]), counts[:1])[0]
                 caps = counts[1:]
             else:
-                grid = (int(np.ceil(2 * np.pi * r / spacing)), int(np.ceil(H / spacing))) if 0 in parts else (0, 0)
-                caps = np.array([np.ceil(self._areas[c] / spacing ** 2) if c in parts else 0 for c in (1, 2)],
-                                dtype=int)
+                grid = ((int(np.ceil(2 * np.pi * r / spacing)), int(np.ceil(H / spacing)))
+                        if 0 in parts else (0, 0))
+                caps = np.array([np.ceil(self._areas[c] / spacing ** 2) if c in parts else 0
+                                 for c in (1, 2)], dtype=int)
             j = np.arange(grid[0] * grid[1])
             th = 2 * np.pi * (j % grid[0]) / max(grid[0], 1)
             zu = (j // max(grid[0], 1) + 0.5) / max(grid[1], 1)
@@ -209,7 +212,8 @@ class Cylinder(Shape):
         zero = np.zeros_like(rad)
         cap_points = np.stack([rad * np.cos(ang), rad * np.sin(ang), zsign * H / 2], axis=1)
         cap_normals = np.stack([zero, zero, -zsign], axis=1)
-        return (np.concatenate([side_points, cap_points]), np.concatenate([side_normals, cap_normals]),
+        return (np.concatenate([side_points, cap_points]),
+                np.concatenate([side_normals, cap_normals]),
                 np.concatenate([np.zeros(len(th), dtype=int), cap_label]))
 
     def _describe(self):

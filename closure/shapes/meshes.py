@@ -142,7 +142,8 @@ def mesh(mesh_or_path: Any) -> Mesh:
         if vertices.ndim != 2 or vertices.shape[1] != 3:
             raise ValueError(f"vertices must be a (k, 3) array, got shape {vertices.shape}")
         if faces.ndim != 2 or faces.shape[1] != 3 or ((faces < 0) | (faces >= len(vertices))).any():
-            raise ValueError(f"faces must be an (m, 3) array of indices into the {len(vertices)} vertices")
+            raise ValueError(f"faces must be an (m, 3) array of indices into the {len(vertices)} "
+                             "vertices")
         tm = trimesh.Trimesh(vertices, faces, process=False)
     else:
         raise ValueError("mesh_or_path must be a trimesh.Trimesh, a path to a mesh file or a "

@@ -1,4 +1,4 @@
-"""Tests of closure.shapes.mesh: triangle meshes (through trimesh).
+"""Tests of closure.shapes.meshes: triangle meshes (through trimesh).
 
 Distances to the boundary, inside tests and centroids are computed here by
 hand, independently of the code under test.
@@ -25,7 +25,8 @@ def assert_unit(normals):
 
 
 def _trimesh():
-    return pytest.importorskip("trimesh", reason="trimesh (optional, closure-toolkit[mesh]) is not installed")
+    return pytest.importorskip("trimesh",
+                               reason="trimesh (optional, closure-toolkit[mesh]) is not installed")
 
 
 @pytest.mark.parametrize("seed", [None, 5])
@@ -44,7 +45,8 @@ def test_mesh_box(seed):
     # clear of every triangle edge: barycentric coordinates ≥ margin, so a distance ≥ margin·height
     tri = m.mesh.triangles[faces]
     d = own_edge_distance(cs.points, tri)
-    assert d.min() >= margin * np.sqrt(2) - 1e-12  # the smallest height of these right triangles is √2
+    # the smallest height of these right triangles is √2
+    assert d.min() >= margin * np.sqrt(2) - 1e-12
 
 
 def test_mesh_even_samples_follow_face_area():
@@ -83,7 +85,8 @@ def test_open_mesh_centroid_is_area_weighted():
     # five unit-weight faces of area 4: ±x and ±y cancel, the bottom is at z = −1: (0, 0, −1/5)
     assert np.allclose(m.centroid, [0, 0, -0.2])
     cs = m.sample_boundary(n=50)
-    assert np.allclose(cs.normals, -open_box.face_normals[m.sample_boundary(n=50, return_labels=True)[1]])
+    faces = m.sample_boundary(n=50, return_labels=True)[1]
+    assert np.allclose(cs.normals, -open_box.face_normals[faces])
 
 
 def test_mesh_without_trimesh_says_how_to_install(monkeypatch):
@@ -102,9 +105,9 @@ def test_mesh_bad_input():
         shapes.mesh((np.zeros((3, 3)), [[0, 1, 2]]))
 
 
-def test_mesh_module_and_constructor_share_a_name():
-    import importlib
+def test_the_module_is_meshes_and_the_constructor_mesh():
+    # the module's name no longer shadows the `mesh` constructor of closure.shapes
+    from closure.shapes import meshes
 
-    module = importlib.import_module("closure.shapes.mesh")
-    assert shapes.mesh is module.mesh and callable(shapes.mesh)  # the name is the constructor
-    assert shapes.Mesh is module.Mesh
+    assert shapes.mesh is meshes.mesh and callable(shapes.mesh)
+    assert shapes.Mesh is meshes.Mesh

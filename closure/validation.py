@@ -1,0 +1,31 @@
+"""Checks of scalar arguments shared by the API: a ValueError that names the argument."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def real_number(value, name: str, minimum: float | None = None, strict: bool = False) -> float:
+    """``value`` as a finite float, at least ``minimum`` (above it when ``strict``).
+
+    Booleans, strings and complex numbers are refused, as numpy and scipy
+    refuse them for numeric parameters; the ValueError names ``name`` and
+    what was expected.
+    """
+    bound = "" if minimum is None else f" {'>' if strict else '>='} {minimum:g}"
+    expected = f"{name} must be a finite number{bound}, got {value!r}"
+    if isinstance(value, (bool, np.bool_, str, bytes, complex, np.complexfloating)):
+        raise ValueError(expected)
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(expected) from None
+    if not math.isfinite(number) or (minimum is not None and (
+            number < minimum or (strict and number == minimum))):
+        raise ValueError(expected)
+    return number
+
+
+__all__ = ["real_number"]
