@@ -33,8 +33,12 @@ import time
 import cvxpy as cp
 
 import solvers
-from benchmarks.common import (machine, markdown_table, random_planar_frictionless,
-                               random_spatial_grasp)
+from benchmarks.common import (
+    machine,
+    markdown_table,
+    random_planar_frictionless,
+    random_spatial_grasp,
+)
 from closure import force_closure, kernels, wrench_matrix
 
 _FIRST_CALL = """

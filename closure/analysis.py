@@ -12,8 +12,8 @@ total) by at most `MARGIN_CHECK`·(1 + |s|).
 
 from __future__ import annotations
 
-
 import numpy as np
+from numpy.typing import ArrayLike
 
 import solvers
 
@@ -21,8 +21,14 @@ from .certificates import Certificate, check_balance, check_internal_force, chec
 from .cones import ConeBasis, check_cone
 from .contacts import ContactSet
 from .errors import CertificateError
-from .programs import (equilibrium_program, margin_program, margin_structure, margin_values,
-                       separating_program)
+from .grasp_arrays import GraspArrays
+from .programs import (
+    equilibrium_program,
+    margin_program,
+    margin_structure,
+    margin_values,
+    separating_program,
+)
 from .programs.equilibrium import OBJECTIVES
 from .rank import wrench_rank
 from .results import ClosureResult, EquilibriumResult
@@ -32,15 +38,20 @@ from .validation import real_number
 from .wrenches import grasp_arrays
 
 
-def setup(contacts: ContactSet, cone, center=None, scale=None):
-    """(cone, `GraspArrays`) of a grasp: the cone checked, the arrays of `grasp_arrays`."""
+def setup(contacts: ContactSet, cone: str | int, center: ArrayLike | None = None,
+          scale: float | None = None) -> tuple[str | int, GraspArrays]:
+    """(cone, `GraspArrays`) of a grasp: the cone checked, the arrays of `grasp_arrays`.
+
+    The one entry of every rigid-body question: a ValueError for contacts
+    that are not a `ContactSet`, a bad cone, center or scale.
+    """
     if not isinstance(contacts, ContactSet):
         raise ValueError(f"contacts must be a ContactSet, got {type(contacts).__name__}")
     cone = check_cone(cone)
     return cone, grasp_arrays(contacts, cone, center, scale)
 
 
-def check_tol(tol) -> float:
+def check_tol(tol: float) -> float:
     """The margin threshold as a float; ValueError unless a finite number >= 0."""
     return real_number(tol, "tol", 0.0)
 
@@ -66,8 +77,9 @@ def contact_forces(contacts: ContactSet, basis: ConeBasis, weights: np.ndarray
     return forces, torsion
 
 
-def force_closure(contacts: ContactSet, cone="exact", solver: str | None = None,
-                  tol: float = 1e-7, center=None, scale=None, **options) -> ClosureResult:
+def force_closure(contacts: ContactSet, cone: str | int = "exact", solver: str | None = None,
+                  tol: float = 1e-7, center: ArrayLike | None = None,
+                  scale: float | None = None, **options: object) -> ClosureResult:
     """Decide force closure of a grasp (Murray, Li and Sastry, Prop. 5.2).
 
     Solves the margin program (`closure.programs.margin_program`;
@@ -106,9 +118,9 @@ def force_closure(contacts: ContactSet, cone="exact", solver: str | None = None,
                              g.gram)
 
 
-def closure_of_matrix(contacts: ContactSet, basis: ConeBasis, W: np.ndarray, c, rho: float,
-                      cone, solver: str | None, tol: float, options: dict,
-                      gram: tuple[float, float] | None = None) -> ClosureResult:
+def closure_of_matrix(contacts: ContactSet, basis: ConeBasis, W: np.ndarray, c: np.ndarray,
+                      rho: float, cone: str | int, solver: str | None, tol: float,
+                      options: dict, gram: tuple[float, float] | None = None) -> ClosureResult:
     """Force closure from a cone basis and its (d_w, N) matrix of (generalized) wrenches.
 
     The decision, program and certificates of `force_closure`, for any W
@@ -150,7 +162,8 @@ def closure_of_matrix(contacts: ContactSet, basis: ConeBasis, W: np.ndarray, c, 
         if result is not None:
             return result
         reasons.append(f"{name}: {why}")
-    raise CertificateError("no backend gave a checkable force-closure answer: " + "; ".join(reasons))
+    raise CertificateError("no backend gave a checkable force-closure answer: "
+                           + "; ".join(reasons))
 
 
 def _pooled_margin(W, basis, name, options):
@@ -168,9 +181,10 @@ def _pooled_margin(W, basis, name, options):
     given = options_key(options)
     if given is None:
         return None
-    key = (name, margin_structure(W, basis), given)
+    structure = margin_structure(W, basis)
+    key = (name, structure, given)
     prepared, fresh = take(MARGIN_POOL, key, lambda: margin_program(W, basis), name, options)
-    sol = prepared.solve() if fresh else prepared.solve(A=margin_values(W, basis))
+    sol = prepared.solve() if fresh else prepared.solve(A=margin_values(W, basis, structure))
     MARGIN_POOL.give(key, prepared)
     return sol
 
@@ -270,11 +284,14 @@ def _nullspace_closure(contacts, basis, W, sigma_min, rank_tol, common):
 
 
 def form_closure(contacts: ContactSet, solver: str | None = None, tol: float = 1e-7,
-                 center=None, scale=None, **options) -> ClosureResult:
+                 center: ArrayLike | None = None, scale: float | None = None,
+                 **options: object) -> ClosureResult:
     """First-order form closure: frictionless force closure on the same points and normals.
 
     The friction and model of `contacts` are ignored (Mason: frictionless
-    force closure ≡ first-order form closure).
+    force closure ≡ first-order form closure), so every cone is R₊ and the
+    margin program an LP; docs/conventions.md, "Force closure". Arguments
+    and result as for `force_closure`.
     """
     if not isinstance(contacts, ContactSet):
         raise ValueError(f"contacts must be a ContactSet, got {type(contacts).__name__}")
@@ -282,25 +299,34 @@ def form_closure(contacts: ContactSet, solver: str | None = None, tol: float = 1
                          center=center, scale=scale, **options)
 
 
-def equilibrium(contacts: ContactSet, wrench, cone="exact", objective: str = "feasible",
-                solver: str | None = None, center=None, scale=None,
-                **options) -> EquilibriumResult:
+def equilibrium(contacts: ContactSet, wrench: ArrayLike, cone: str | int = "exact",
+                objective: str = "feasible", solver: str | None = None,
+                center: ArrayLike | None = None, scale: float | None = None,
+                **options: object) -> EquilibriumResult:
     """Contact forces in the cones that balance an external wrench.
 
     Finds fᵢ ∈ Kᵢ with Σ wrench(fᵢ) + w_ext = 0, and among them, by
     `objective`: any ("feasible", LP/SOCP), the one minimising the largest
     normal force ("max_normal", LP/SOCP) or Σ‖fᵢ‖² ("sum_squares", QP or QP
-    with SOC constraints).
+    with SOC constraints); docs/conventions.md, "Equilibrium". A backend whose
+    forces fail the numpy check hands over to the next of
+    `closure.solving.backend_order`.
 
     Parameters
     ----------
+    contacts : ContactSet
     wrench : (d_w,) array
         External wrench (force, torque about `center`) in physical units:
         (fx, fy, τz) in the plane, (f, τ) in space. Gravity m·g acting at
         the centre of mass is (m g, 0) with center = the centre of mass.
     center : array, optional
-        Point the torque of `wrench` is taken about (default: the mean of
-        the contact points). The torque scale ρ does not change the forces.
+        Point the torque of `wrench` is taken about (default: the contacts'
+        own center, else the mean of the contact points; docs/conventions.md,
+        "Wrenches"). The torque scale ρ does not change the forces.
+    cone, solver, scale, **options
+        As for `force_closure`.
+    objective : "feasible", "max_normal" or "sum_squares"
+        Which balancing forces to return (see above).
 
     Returns
     -------
@@ -327,14 +353,16 @@ def equilibrium(contacts: ContactSet, wrench, cone="exact", objective: str = "fe
         if result is not None:
             return result
         reasons.append(f"{name}: {why}")
-    raise CertificateError("no backend gave a checkable equilibrium answer: " + "; ".join(reasons))
+    raise CertificateError("no backend gave a checkable equilibrium answer: "
+                           + "; ".join(reasons))
 
 
 def physical_direction(cert: Certificate, dim: int, rho: float) -> Certificate:
     """The certificate direction in the units of the user's load (torque not scaled).
 
     A scaled wrench is D w with D = diag(1, 1/ρ) on the torque rows, so
-    ûᵀ(D w) = (D û)ᵀ w: the physical direction is D û, renormalised.
+    ûᵀ(D w) = (D û)ᵀ w: the physical direction is D û, renormalised
+    (docs/conventions.md, "Certificates").
     """
     u = cert.wrench.copy()
     u[dim:] /= rho

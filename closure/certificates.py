@@ -12,6 +12,8 @@
 - Not closed: a unit wrench direction u with Wᵢᵀu ∈ Kᵢ* for every cone (up to
   `tol`): no contact force has a negative component along u, so an external
   wrench along u cannot be resisted.
+
+docs/conventions.md, "Certificates".
 """
 
 from __future__ import annotations
@@ -46,6 +48,11 @@ class Certificate:
         dual-cone slack of Wᵀu (not closed).
     sigma_min : float
         Smallest singular value of W (0 when rank deficient).
+
+    Notes
+    -----
+    The checks that produce each kind are `check_internal_force` and
+    `check_unresisted` (docs/conventions.md, "Certificates").
     """
 
     kind: str
@@ -55,13 +62,18 @@ class Certificate:
     slack: float
     sigma_min: float
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return (f"Certificate({self.kind}, residual={self.residual:.2e}, slack={self.slack:.3g}, "
                 f"sigma_min={self.sigma_min:.3g})")
 
 
 def cone_slacks(values: np.ndarray, basis: ConeBasis) -> np.ndarray:
-    """Per cone of a 1-D vector: the value for generators, v₀ − ‖v₁:‖ for each SOC block."""
+    """Per cone of a 1-D vector: the value for generators, v₀ − ‖v₁:‖ for each SOC block.
+
+    The interior slack of weights (how far inside K they are) and, applied
+    to Wᵀu, the dual-cone slack of a direction u (R₊ and the second-order
+    cones are self-dual); docs/conventions.md, "Certificates".
+    """
     n0 = basis.n_nonneg
     if not basis.soc_sizes:
         return values[:n0]
@@ -80,7 +92,11 @@ def cone_slacks(values: np.ndarray, basis: ConeBasis) -> np.ndarray:
 
 
 def normal_total(weights: np.ndarray, basis: ConeBasis) -> float:
-    """Σ of the weights of the normal columns."""
+    """Σ of the weights of the normal columns: the total normal force of the weights.
+
+    Every normal column has normal component 1 (docs/conventions.md,
+    "Generators and normalisation").
+    """
     r = basis.block
     if r and not basis.n_nonneg:
         return float(weights[::r].sum())

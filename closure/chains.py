@@ -9,10 +9,10 @@ R^(n+2). A force f at p on body b has the generalized force
 
 (Jᵀf, J the Jacobian of p; the joint rows are the joint torques, divided by
 the torque scale ρ like the base torque). Passive joints carry no torque, so
-equilibrium holds with equality in every row (Harada, Kaneko and Tsuji; the
-seed paper's "vector of generalized forces"). Force closure of a chain: the
-generalized forces of the contact cones positively span R^(n+2); with
-frictionless contacts that needs at least n + 3 contacts.
+equilibrium holds with equality in every row (Harada, Kaneko and Tsuji's
+"vector of generalized forces"; docs/conventions.md, "Planar chains"). Force
+closure of a chain: the generalized forces of the contact cones positively
+span R^(n+2); with frictionless contacts that needs at least n + 3 contacts.
 
 Actuated joints with unbounded torque remove their row (the actuator takes
 any torque there); actuated joints with finite `torque_limits` do not change
@@ -23,7 +23,11 @@ torques in `chain_equilibrium`.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 import solvers
 
@@ -34,12 +38,17 @@ from .contacts import ContactSet, check_reference, concatenate
 from .errors import CertificateError
 from .programs import OBJECTIVES, actuator_columns, chain_equilibrium_program
 from .results import ClosureResult, EquilibriumResult
+from .shapes.base import Shape
 from .shapes.distance import distance_to, within
 from .solving import backend_order
 from .tolerances import CERT_TOL, MIN_SCALE
 
+if TYPE_CHECKING:
+    from .shapes import Shape
+    from .synthesis import Synthesis
 
-def body_indices(body, k: int, n: int) -> np.ndarray:
+
+def body_indices(body: ArrayLike, k: int, n: int) -> np.ndarray:
     """The body index of each of k contacts on a chain of n bodies, as an int array.
 
     ``body`` is one integer for all contacts or k integers in [0, n).
@@ -68,17 +77,35 @@ class Chain:
         `sample_boundary` and for checking that each joint lies on or between
         its two bodies.
     center, scale : optional
-        Base reference point c and torque scale ρ (default: the centroid of
-        the bodies' centroids, or of the joints, and the largest distance
-        from c to a body's boundary or a joint).
+        Base reference point c and torque scale ρ (default: the mean of the
+        bodies' centroids, or of the joints without bodies, and the largest
+        of the joints' distances from c and of ‖centroid_b − c‖ + size_b; 1
+        when that is 0).
     actuated : (n − 1,) bool array, optional
         Joints that may carry torque.
     torque_limits : float or (n − 1,) array, optional
         Bounds |τ_k| ≤ T_k of the actuated joints (inf: unbounded).
+
+    Attributes
+    ----------
+    joints : (n − 1, 2) array
+    n_bodies : int
+        n.
+    bodies : list of shapes or None
+    actuated : (n − 1,) bool array
+    torque_limits : (n − 1,) array
+    center : (2,) array, scale : float
+        The reference c and ρ of every generalized force of the chain.
+
+    Notes
+    -----
+    docs/conventions.md, "Planar chains".
     """
 
-    def __init__(self, joints, bodies=None, center=None, scale=None, actuated=None,
-                 torque_limits=None):
+    def __init__(self, joints: ArrayLike, bodies: Sequence[Shape] | None = None,
+                 center: ArrayLike | None = None, scale: float | None = None,
+                 actuated: ArrayLike | None = None,
+                 torque_limits: ArrayLike | None = None) -> None:
         try:
             J = np.array(joints, dtype=float)
         except (TypeError, ValueError):
@@ -110,20 +137,24 @@ class Chain:
                 raise ValueError(f"bodies must hold one shape per body ({self.n_bodies}), "
                                  f"got {len(bodies)}")
             for b, shape in enumerate(bodies):
-                if getattr(shape, "dim", None) != 2 or not hasattr(shape, "sample_boundary"):
+                if not isinstance(shape, Shape) or shape.dim != 2:
                     raise ValueError(f"bodies[{b}] must be a planar closure.shapes shape")
             self.bodies = bodies
             self._check_joints()
         self.center, self.scale = self._reference(center, scale)
 
     @property
-    def dim(self):
-        """n + 2: the dimension of generalized forces."""
+    def dim(self) -> int:
+        """n + 2: the dimension of generalized forces (base x, y, θ and n − 1 joints)."""
         return self.n_bodies + 2
 
     @property
-    def free_rows(self):
-        """Joint rows an unbounded actuator removes from the closure question."""
+    def free_rows(self) -> np.ndarray:
+        """Joint rows an unbounded actuator removes from the closure question.
+
+        Row 3 + k for every actuated joint k with an infinite torque limit: the
+        actuator balances any torque there, so the row constrains nothing.
+        """
         return 3 + np.flatnonzero(self.actuated & np.isinf(self.torque_limits))
 
     def _reference(self, center, scale):
@@ -154,8 +185,8 @@ class Chain:
         """The generalized-force rows of the closure question: all but `free_rows`."""
         return np.setdiff1d(np.arange(self.dim), self.free_rows)
 
-    def generalized_forces(self, contacts: ContactSet, body, cone="exact"
-                           ) -> tuple[np.ndarray, np.ndarray]:
+    def generalized_forces(self, contacts: ContactSet, body: ArrayLike,
+                           cone: str | int = "exact") -> tuple[np.ndarray, np.ndarray]:
         """The (n + 2, N) generalized forces of the contacts' cone generators.
 
         Planar cones are always their two exact edges n ± μt (frictionless:
@@ -165,12 +196,15 @@ class Chain:
         G, basis = self.generalized_basis(contacts, body, cone)
         return G, basis.owner
 
-    def generalized_basis(self, contacts: ContactSet, body, cone="exact"
-                          ) -> tuple[np.ndarray, ConeBasis]:
+    def generalized_basis(self, contacts: ContactSet, body: ArrayLike,
+                          cone: str | int = "exact") -> tuple[np.ndarray, ConeBasis]:
         """The generalized forces (n + 2, N) and the `ConeBasis` of their columns.
 
         Column j, a force f at p on body b, is (f, (p − c) × f / ρ,
-        (p − J_0) × f / ρ, …, (p − J_(b−1)) × f / ρ, 0, …, 0).
+        (p − J_0) × f / ρ, …, (p − J_(b−1)) × f / ρ, 0, …, 0): Jᵀf, J the
+        Jacobian of p (docs/conventions.md, "Planar chains"). ``body`` is the
+        body index of each contact (one int for all). ``cone`` is checked
+        only: planar cones are always their two exact edges.
         """
         if not isinstance(contacts, ContactSet) or contacts.dim != 2:
             raise ValueError("contacts must be a planar ContactSet")
@@ -188,13 +222,17 @@ class Chain:
             G[3 + k, on] = _cross(p[on] - J, f[on]) / self.scale
         return G, basis
 
-    def sample_boundary(self, n=None, spacing=None, friction=0.0, model="auto", seed=None,
-                        clearance=0.05):
+    def sample_boundary(self, n: int | None = None, spacing: float | None = None,
+                        friction: ArrayLike = 0.0, model: str | ArrayLike = "auto",
+                        seed: int | np.random.Generator | None = None,
+                        clearance: float = 0.05) -> tuple[ContactSet, np.ndarray]:
         """Candidates on every body's boundary and their body indices.
 
-        Skips points inside (or within `clearance`·size of) another body and
-        points within `clearance`·size of a joint. Returns ``(contacts, body)``
-        with the chain's center and scale set on the contacts.
+        Each body is sampled by its shape's ``sample_boundary(n=, spacing=,
+        friction=, model=, seed=)``. Skips points inside (or within
+        `clearance`·size of) another body and points within `clearance`·size
+        of a joint, where no finger fits. Returns ``(contacts, body)`` with the
+        chain's center and scale set on the contacts.
         """
         if self.bodies is None:
             raise ValueError("sample_boundary needs the chain's bodies")
@@ -215,7 +253,7 @@ class Chain:
                          center=self.center, scale=self.scale)
         return out, np.concatenate(labels)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return (f"Chain({self.n_bodies} bodies, {len(self.joints)} joints, "
                 f"{int(self.actuated.sum())} actuated)")
 
@@ -224,14 +262,17 @@ def _cross(r, f):
     return r[:, 0] * f[:, 1] - r[:, 1] * f[:, 0]
 
 
-def chain_force_closure(chain: Chain, contacts: ContactSet, body, cone="exact",
-                        solver: str | None = None, tol: float = 1e-7,
-                        **options) -> ClosureResult:
-    """Force closure of a chain over R^(n+2) (passive joints: the joint-torque rows
-    are equality constraints of the margin program).
+def chain_force_closure(chain: Chain, contacts: ContactSet, body: ArrayLike,
+                        cone: str | int = "exact", solver: str | None = None,
+                        tol: float = 1e-7, **options: object) -> ClosureResult:
+    """Force closure of a chain: its contacts' generalized forces positively span their space.
 
-    Unbounded actuated joints drop their row; bounded ones count as passive
-    (they cannot change closure, see the module docstring). Same program
+    Passive joints' torque rows are equality constraints of the margin
+    program; unbounded actuated joints drop their row; bounded ones count as
+    passive (they cannot change closure, see the module docstring;
+    docs/conventions.md, "Planar chains"). ``body`` is the body index of
+    each contact (one int for all); ``cone`` is checked only, since planar
+    cones are exact. Same program
     (`closure.programs.chain_margin_program`), certificates and result as
     `force_closure`, with the generalized force matrix as W; ``wrench_dim``
     is the number of rows kept.
@@ -246,9 +287,9 @@ def chain_force_closure(chain: Chain, contacts: ContactSet, body, cone="exact",
                              "exact", solver, tol, options)
 
 
-def chain_equilibrium(chain: Chain, contacts: ContactSet, body, load,
+def chain_equilibrium(chain: Chain, contacts: ContactSet, body: ArrayLike, load: ArrayLike,
                       objective: str = "feasible", solver: str | None = None,
-                      **options) -> EquilibriumResult:
+                      **options: object) -> EquilibriumResult:
     """Contact forces (and actuated joint torques) that balance a generalized load.
 
     Solves Σ G λ + E τ + g = 0 with λ ≥ 0 in the cones, τ_k free within
@@ -258,7 +299,8 @@ def chain_equilibrium(chain: Chain, contacts: ContactSet, body, load,
     chain's center, then joint torques), e.g. gravity on each body. Objectives
     as in `equilibrium`: "feasible", "max_normal" (minimise the largest normal
     force) or "sum_squares" (Σ‖fᵢ‖²). A backend whose answer fails the check
-    hands over to the next of `closure.solving.backend_order`.
+    hands over to the next of `closure.solving.backend_order`;
+    docs/conventions.md, "Planar chains".
 
     Returns
     -------
@@ -344,9 +386,15 @@ def _blocks_load(u, g, act, limits):
 
 
 class ChainCandidates:
-    """A chain's candidates as `closure.synthesis` sees them (see `BodyCandidates`)."""
+    """A chain's candidates as `closure.synthesis` sees them (see `BodyCandidates`).
 
-    def __init__(self, chain, candidates, body, solver):
+    Lets `run_synthesis` pick contacts of a chain: its LP steps work on the
+    generalized forces of the closure rows, its closure test is
+    `chain_force_closure`.
+    """
+
+    def __init__(self, chain: Chain, candidates: ContactSet, body: ArrayLike,
+                 solver: str | None) -> None:
         self.chain, self.candidates, self.solver = chain, candidates, solver
         self.body = body_indices(body, len(candidates), chain.n_bodies)
         self.cone = "exact"
@@ -356,7 +404,7 @@ class ChainCandidates:
         G, basis = self.chain.generalized_basis(self.candidates, self.body)
         return basis, G[self.chain.closure_rows]
 
-    def closure(self, indices, tol: float) -> ClosureResult:
+    def closure(self, indices: ArrayLike | None, tol: float) -> ClosureResult:
         """`chain_force_closure` of the candidates at ``indices`` (None: all)."""
         if indices is None:
             return chain_force_closure(self.chain, self.candidates, self.body, solver=self.solver,
@@ -372,13 +420,16 @@ class ChainCandidates:
         return finger_lower_bound(self.candidates, d_w)
 
 
-def chain_synthesize(chain: Chain, candidates: ContactSet, body, method: str = "greedy",
-                     margin: float = 1e-2, max_fingers: int | None = None,
-                     solver: str | None = None, time_limit: float | None = None,
-                     tol: float = 1e-7):
+def chain_synthesize(chain: Chain, candidates: ContactSet, body: ArrayLike,
+                     method: str = "greedy", margin: float = 1e-2,
+                     max_fingers: int | None = None, solver: str | None = None,
+                     time_limit: float | None = None, tol: float = 1e-7) -> Synthesis:
     """`synthesize` for a chain: the fewest contacts that close it (n + 3 frictionless).
 
-    Returns a `closure.synthesis.Synthesis`; the chosen contacts' bodies are
+    The methods and arguments of `closure.synthesize` on the generalized
+    forces (docs/conventions.md, "Planar chains" and "Existence and
+    synthesis"); ``body`` is the body index of each candidate. Returns a
+    `closure.synthesis.Synthesis`; the chosen contacts' bodies are
     ``body[result.indices]``.
     """
     from .synthesis import check_synthesis_arguments, run_synthesis

@@ -5,13 +5,14 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from collections.abc import Sequence
 
 
-def _demo(args):
+def _demo(args: argparse.Namespace) -> int:
+    import solvers
+
     from .analysis import force_closure
     from .examples import catalog
-
-    import solvers
 
     rows = []
     for name, contacts, cone in catalog():
@@ -37,12 +38,13 @@ def _demo(args):
     print("-" * len(line))
     for r in rows:
         print("  ".join(c.ljust(w) for c, w in zip(r, widths)))
-    print("\nms: median of 5 calls after a first one. margin: the force-closure program's value s*; nan where the wrench matrix is rank"
-          " deficient\n(decided by its SVD, solver 'rank'); 'nullspace': decided without a solver.")
+    print("\nms: median of 5 calls after a first one. margin: the force-closure program's "
+          "value s*; nan where the wrench matrix is rank deficient\n(decided by its SVD, "
+          "solver 'rank'); 'nullspace': decided without a solver.")
     return 0
 
 
-def _backends(args):
+def _backends(args: argparse.Namespace) -> int:
     import solvers
 
     for name, classes in solvers.available_backends().items():
@@ -50,7 +52,15 @@ def _backends(args):
     return 0
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the `closure` command line; returns the exit status.
+
+    ``closure demo [--solver NAME]`` decides force closure of the textbook
+    grasps of `closure.examples.catalog` and prints the margin, the backend
+    that answered and the median time of a call; ``closure backends`` lists
+    the installed solver backends and the program classes each solves.
+    ``argv`` defaults to ``sys.argv[1:]``.
+    """
     parser = argparse.ArgumentParser(prog="closure", description="Grasp and fixture closure.")
     sub = parser.add_subparsers(dest="command", required=True)
     demo = sub.add_parser("demo", help="analyse the built-in textbook grasps")

@@ -7,21 +7,25 @@ coefficient γ_i (soft fingers, a length: |τ_n| ≤ γ c) and a model:
 - ``frictionless``: f = c n, c ≥ 0;
 - ``hard``: point contact with Coulomb friction, f = c n + t, t ⊥ n, ‖t‖ ≤ μ c;
 - ``soft`` (3D only): hard contact plus a moment τ_n about n, ‖(t/μ, τ_n/γ)‖ ≤ c.
+
+docs/conventions.md, "Contacts".
 """
 
 from __future__ import annotations
 
 import warnings
+from collections.abc import Iterable
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 FRICTIONLESS, HARD, SOFT = 0, 1, 2
 MODEL_NAMES = ("frictionless", "hard", "soft")
 _MODEL_CODES = {name: code for code, name in enumerate(MODEL_NAMES)}
 
 
-def cross3(a, b):
-    """Row-wise cross products of two (k, 3) arrays (np.cross without its overhead)."""
+def cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross products a × b of two (k, 3) float arrays (np.cross without its overhead)."""
     out = np.empty_like(a)
     out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
     out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
@@ -36,7 +40,8 @@ def _float_array(value, name):
         raise ValueError(f"{name} must be a (k, 2) or (k, 3) array of numbers") from None
 
 
-def check_reference(center, scale, dim: int):
+def check_reference(center: ArrayLike | None, scale: float | None,
+                    dim: int) -> tuple[np.ndarray | None, float | None]:
     """The validated torque reference point c and scale ρ, each None when not given.
 
     ``center`` must be a finite point of shape (dim,) (returned as a read-only
@@ -77,7 +82,8 @@ def _per_contact(value, k, name):
     if arr.ndim == 0:
         arr = np.full(k, float(arr))
     if arr.shape != (k,):
-        raise ValueError(f"{name} must be a scalar or an array of length {k}, got shape {arr.shape}")
+        raise ValueError(f"{name} must be a scalar or an array of length {k}, "
+                         f"got shape {arr.shape}")
     if not np.isfinite(arr).all():
         raise ValueError(f"{name} must be finite (no NaN or inf)")
     if (arr < 0).any():
@@ -90,21 +96,26 @@ def _models(model, friction, torsion, k, dim):
         if model == "auto":
             codes = np.where(friction > 0, HARD, FRICTIONLESS).astype(np.int8)
             if (torsion > 0).any():
-                raise ValueError("torsion needs model='soft' (model='auto' never makes soft contacts)")
+                raise ValueError("torsion needs model='soft' "
+                                 "(model='auto' never makes soft contacts)")
             return codes
         if model not in _MODEL_CODES:
-            raise ValueError(f"model must be 'frictionless', 'hard', 'soft' or 'auto', got {model!r}")
+            raise ValueError("model must be 'frictionless', 'hard', 'soft' or 'auto', "
+                             f"got {model!r}")
         codes = np.full(k, _MODEL_CODES[model], dtype=np.int8)
     else:
         names = np.asarray(model)
         if names.shape != (k,):
-            raise ValueError(f"model must be a string or an array of {k} model names, got shape {names.shape}")
+            raise ValueError(f"model must be a string or an array of {k} model names, "
+                             f"got shape {names.shape}")
         try:
             codes = np.array([_MODEL_CODES[str(s)] for s in names], dtype=np.int8)
         except KeyError as exc:
-            raise ValueError(f"model entries must be 'frictionless', 'hard' or 'soft', got {exc}") from None
+            raise ValueError("model entries must be 'frictionless', 'hard' or 'soft', "
+                             f"got {exc}") from None
     if dim == 2 and (codes == SOFT).any():
-        raise ValueError("model 'soft' needs 3D contacts: a planar contact has no torsion about its normal")
+        raise ValueError("model 'soft' needs 3D contacts: a planar contact has no torsion "
+                         "about its normal")
     return codes
 
 
@@ -141,16 +152,31 @@ class ContactSet:
 
     Attributes
     ----------
+    points, normals : (k, d) arrays
+        The points and the unit inward normals (read-only).
+    friction, torsion : (k,) arrays
+        μ_i and γ_i (read-only).
+    model_codes : (k,) int8 array
+        `FRICTIONLESS`, `HARD` or `SOFT` per contact (read-only; names: `models`).
+    center : (d,) array or None, scale : float or None
+        The reference given on construction (None: computed per question).
     all_hard : bool
         Spatial contacts, every one hard with μ > 0 (set on construction;
-        the analyses take a faster path for it).
+        the analyses take the compiled path of `closure.kernels` for it).
+
+    Notes
+    -----
+    docs/conventions.md, "Contacts". The arrays are read-only; indexing
+    (``contacts[idx]``), `frictionless`, `with_friction`, `transformed` and
+    ``+`` return new sets.
     """
 
     __slots__ = ("points", "normals", "friction", "torsion", "model_codes", "center", "scale",
                  "all_hard")
 
-    def __init__(self, points, normals, friction=0.0, model="auto", torsion=0.0, center=None,
-                 scale=None):
+    def __init__(self, points: ArrayLike, normals: ArrayLike, friction: ArrayLike = 0.0,
+                 model: str | ArrayLike = "auto", torsion: ArrayLike = 0.0,
+                 center: ArrayLike | None = None, scale: float | None = None) -> None:
         points = _float_array(points, "points")
         normals = _float_array(normals, "normals")
         if points.ndim == 1 and points.size in (2, 3):
@@ -160,14 +186,16 @@ class ContactSet:
         if points.ndim != 2 or points.shape[1] not in (2, 3):
             raise ValueError(f"points must be a (k, 2) or (k, 3) array, got shape {points.shape}")
         if normals.shape != points.shape:
-            raise ValueError(f"normals must have the shape of points {points.shape}, got {normals.shape}")
+            raise ValueError(f"normals must have the shape of points {points.shape}, "
+                             f"got {normals.shape}")
         if not np.isfinite(points).all():
             raise ValueError("points must be finite (no NaN or inf)")
         if not np.isfinite(normals).all():
             raise ValueError("normals must be finite (no NaN or inf)")
         lengths = np.linalg.norm(normals, axis=1)
         if (lengths <= 1e-12).any():
-            raise ValueError(f"normals must be nonzero; normal {int(np.argmin(lengths))} has zero length")
+            raise ValueError(f"normals must be nonzero; normal {int(np.argmin(lengths))} "
+                             "has zero length")
         k, dim = points.shape
         friction = _per_contact(friction, k, "friction")
         torsion = _per_contact(torsion, k, "torsion")
@@ -197,13 +225,13 @@ class ContactSet:
                            self.center, self.scale))
 
     @property
-    def dim(self):
-        """2 in the plane, 3 in space."""
+    def dim(self) -> int:
+        """d: 2 in the plane, 3 in space."""
         return self.points.shape[1]
 
     @property
-    def wrench_dim(self):
-        """d_w: 3 in the plane (fx, fy, τz), 6 in space."""
+    def wrench_dim(self) -> int:
+        """d_w: 3 in the plane (fx, fy, τz), 6 in space (docs/conventions.md, "Wrench space")."""
         return 3 if self.dim == 2 else 6
 
     @property
@@ -213,40 +241,58 @@ class ContactSet:
 
     @property
     def model(self) -> np.ndarray:
-        """Deprecated: the model codes, now `model_codes` (names: `models`)."""
+        """Deprecated alias of `model_codes` (int8 codes; names: `models`)."""
         warnings.warn("ContactSet.model is deprecated: use model_codes (int8 codes "
                       "FRICTIONLESS, HARD, SOFT) or models (names)", DeprecationWarning,
                       stacklevel=2)
         return self.model_codes
 
-    def __len__(self):
+    def __len__(self) -> int:
         return self.points.shape[0]
 
-    def __getitem__(self, index):
+    def __getitem__(self, index: int | slice | ArrayLike) -> ContactSet:
         if isinstance(index, (int, np.integer)):
             index = [index]
         idx = np.arange(len(self))[index]
         return ContactSet._from_arrays(self.points[idx], self.normals[idx], self.friction[idx],
-                                       self.torsion[idx], self.model_codes[idx], self.center, self.scale)
+                                       self.torsion[idx], self.model_codes[idx], self.center,
+                                       self.scale)
 
-    def __add__(self, other):
+    def __add__(self, other: object) -> ContactSet:
         if not isinstance(other, ContactSet):
             return NotImplemented
         return concatenate([self, other])
 
-    def frictionless(self):
-        """The same points and normals with every contact frictionless."""
+    def frictionless(self) -> ContactSet:
+        """The same points and normals with every contact frictionless.
+
+        The contacts of first-order form closure (`closure.form_closure`);
+        center and scale are kept.
+        """
         k = len(self)
         return ContactSet._from_arrays(self.points, self.normals, np.zeros(k), np.zeros(k),
                                        np.zeros(k, dtype=np.int8), self.center, self.scale)
 
-    def with_friction(self, friction, model="auto", torsion=0.0):
-        """The same points and normals with other friction (and model)."""
+    def with_friction(self, friction: ArrayLike, model: str | ArrayLike = "auto",
+                      torsion: ArrayLike = 0.0) -> ContactSet:
+        """The same points and normals with other friction (and model), validated anew.
+
+        Arguments as for `ContactSet`; center and scale are kept.
+        """
         return ContactSet(self.points, self.normals, friction, model, torsion, self.center,
                           self.scale)
 
-    def transformed(self, rotation, translation=None):
-        """The contacts moved rigidly: p ↦ R p + t, n ↦ R n."""
+    def transformed(self, rotation: ArrayLike, translation: ArrayLike | None = None
+                    ) -> ContactSet:
+        """The contacts moved rigidly: p ↦ R p + t, n ↦ R n (and c ↦ R c + t).
+
+        ``rotation`` R is a (d, d) rotation matrix (orthogonality is not
+        checked: the normals are not renormalised); ``translation`` t defaults
+        to 0. The scale is kept. Exact cones, frictionless contacts and planar
+        grasps give the same answers after the move; polyhedral cones in 3D
+        may give slightly different values (docs/conventions.md, "Friction
+        cones").
+        """
         R = np.asarray(rotation, dtype=float)
         if R.shape != (self.dim, self.dim):
             raise ValueError(f"rotation must be a ({self.dim}, {self.dim}) matrix, got {R.shape}")
@@ -255,13 +301,14 @@ class ContactSet:
         return ContactSet._from_arrays(self.points @ R.T + t, self.normals @ R.T, self.friction,
                                        self.torsion, self.model_codes, center, self.scale)
 
-    def tangent_frame(self):
+    def tangent_frame(self) -> np.ndarray:
         """Unit tangents: (k, 2) t = n rotated by +90° in the plane; (k, 2, 3) (u, v) in space.
 
         In space (u, v, n) is a right-handed orthonormal frame built by the
         branch-free construction of Duff et al., "Building an Orthonormal
         Basis, Revisited" (JCGT 2017): with s = sign(n_z), a = −1/(s + n_z),
         b = n_x n_y a: u = (1 + s n_x² a, s b, −s n_x), v = (b, s + n_y² a, −n_y).
+        The frame depends only on n (docs/conventions.md, "Friction cones").
         """
         n = self.normals
         if self.dim == 2:
@@ -277,7 +324,7 @@ class ContactSet:
         frame[:, 1, 1] += s
         return frame
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         kinds = ", ".join(f"{(self.model_codes == c).sum()} {MODEL_NAMES[c]}" for c in range(3)
                           if (self.model_codes == c).any())
         return f"ContactSet({len(self)} contacts in {self.dim}D: {kinds or 'none'})"
@@ -292,8 +339,12 @@ def _rebuild(points, normals, friction, torsion, model, center, scale):
                                    np.array(torsion), np.array(model), center, scale)
 
 
-def concatenate(sets):
-    """One ContactSet holding the contacts of several, in order."""
+def concatenate(sets: Iterable[ContactSet]) -> ContactSet:
+    """One ContactSet holding the contacts of several, in order.
+
+    The sets must all be planar or all spatial. The result keeps the center
+    and scale that all of them share, else has none (computed per question).
+    """
     sets = list(sets)
     if not sets or not all(isinstance(s, ContactSet) for s in sets):
         raise ValueError("sets must be a non-empty sequence of ContactSet")
@@ -302,7 +353,8 @@ def concatenate(sets):
         raise ValueError(f"sets must all be planar or all spatial, got dimensions {sorted(dims)}")
     first = sets[0]
     same = all(s.scale == first.scale and (s.center is first.center or (
-        s.center is not None and first.center is not None and np.array_equal(s.center, first.center)))
+        s.center is not None and first.center is not None
+        and np.array_equal(s.center, first.center)))
         for s in sets)
     return ContactSet._from_arrays(
         *(np.concatenate([getattr(s, a) for s in sets]) for a in

@@ -11,8 +11,8 @@ toolkit itself decides to refuse is a `ClosureError`:
 - `SynthesisError`: a synthesis method chose fingers that fail the closure
   re-check.
 
-`ClosureError` derives from `RuntimeError`, so code written against the
-earlier `RuntimeError` subclasses keeps working.
+`ClosureError` derives from `RuntimeError`, so ``except RuntimeError`` also
+catches every one of them.
 """
 
 from __future__ import annotations

@@ -13,7 +13,7 @@ import numpy as np
 from .contacts import ContactSet
 
 
-def antipodal_square(friction=0.5):
+def antipodal_square(friction: float = 0.5) -> ContactSet:
     """Two fingers at the middles of opposite sides of the square [-1, 1]².
 
     Closed for μ > 0: the two cones n ± μt overlap along the line joining
@@ -22,11 +22,13 @@ def antipodal_square(friction=0.5):
     return ContactSet([[-1.0, 0.0], [1.0, 0.0]], [[1.0, 0.0], [-1.0, 0.0]], friction=friction)
 
 
-def rectangle_four(closing=True):
+def rectangle_four(closing: bool = True) -> ContactSet:
     """Four frictionless fingers on the rectangle [-2, 2] × [-1, 1].
 
-    closing=True: the side pushers are offset in opposite directions so that
-    the normals make torques of both signs: form closure. closing=False: all
+    closing=True: the side pushers are offset in opposite directions, so the
+    side normals make torques of one sign and the top and bottom ones of the
+    other: the four normals sum to zero with equal weights and span R³, a
+    form closure. closing=False: all
     four normal lines pass through (0.5, 0.5), so a torque about that point
     is unresisted.
     """
@@ -38,7 +40,7 @@ def rectangle_four(closing=True):
     return ContactSet(points, normals)
 
 
-def triangle_three():
+def triangle_three() -> ContactSet:
     """Three frictionless fingers at the edge midpoints of a triangle: never closed.
 
     Three generators cannot positively span R³ (that needs d_w + 1 = 4).
@@ -50,7 +52,7 @@ def triangle_three():
     return ContactSet(mids, inward)
 
 
-def cube_seven():
+def cube_seven() -> ContactSet:
     """Seven frictionless contacts on the cube [-1, 1]³ that close it (margin 1/8).
 
     x pair: (−1, 0, −½) and (1, −½, −½); y pair: (½, −1, −½) and (0, 1, 0);
@@ -72,7 +74,7 @@ def cube_seven():
     return ContactSet(points, normals)
 
 
-def cube_six():
+def cube_six() -> ContactSet:
     """Six frictionless contacts at the face centres of a cube: never closed.
 
     Six generators cannot positively span R⁶; here all normals also pass
@@ -83,18 +85,19 @@ def cube_six():
     return ContactSet(points, -points)
 
 
-def sphere_three(friction=0.5):
+def sphere_three(friction: float = 0.5) -> ContactSet:
     """Three hard contacts on the unit sphere's equator, 120° apart: closed for μ > 0."""
     angles = 2.0 * np.pi * np.arange(3) / 3
     points = np.stack([np.cos(angles), np.sin(angles), np.zeros(3)], axis=1)
     return ContactSet(points, -points, friction=friction)
 
 
-def box_two(model="soft", friction=0.5, torsion=0.1):
+def box_two(model: str = "soft", friction: float = 0.5, torsion: float = 0.1) -> ContactSet:
     """Two contacts at the centres of opposite faces of a box, along x.
 
     Hard contacts cannot resist a torque about the x axis joining them (their
     forces all cut that axis); soft fingers can, through torsion: closed.
+    ``torsion`` applies to soft contacts only.
     """
     points = [[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
     normals = [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]]
@@ -116,7 +119,7 @@ def disc(count: int = 6, radius: float = 1.0) -> ContactSet:
     return disc_normals(count, radius)
 
 
-def catalog():
+def catalog() -> list[tuple[str, ContactSet, str | int]]:
     """(name, ContactSet, cone) of the grasps `closure demo` analyses."""
     return [
         ("square, 2 antipodal, mu=0.5", antipodal_square(0.5), "exact"),

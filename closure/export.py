@@ -9,6 +9,7 @@ exactly d_w + 1 generators); these functions return the program anyway.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from solvers import ConicProgram
 
@@ -20,23 +21,27 @@ from .programs import chain_margin_program, equilibrium_program, margin_program
 from .synthesis import BodyCandidates, candidates_milp, check_synthesis_arguments
 
 
-def force_closure_program(contacts: ContactSet, cone="exact", center=None,
-                          scale=None) -> ConicProgram:
+def force_closure_program(contacts: ContactSet, cone: str | int = "exact",
+                          center: ArrayLike | None = None,
+                          scale: float | None = None) -> ConicProgram:
     """The margin program of `closure.force_closure` (and of `exists_closure`).
 
     maximise s subject to W x = 0, Σ normal forces = 1, x − s·e ∈ K, as
     min −s over (x, s); the grasp is closed ⇔ s* > tol (and rank W = d_w).
+    docs/conventions.md, "Force closure".
     """
     _, g = setup(contacts, cone, center, scale)
     return margin_program(g.W, g.basis)
 
 
-def equilibrium_program_for(contacts: ContactSet, wrench, cone="exact",
-                            objective: str = "feasible", center=None,
-                            scale=None) -> ConicProgram:
+def equilibrium_program_for(contacts: ContactSet, wrench: ArrayLike,
+                            cone: str | int = "exact", objective: str = "feasible",
+                            center: ArrayLike | None = None,
+                            scale: float | None = None) -> ConicProgram:
     """The program of `closure.equilibrium`: W x + w = 0, x ∈ K, with its objective.
 
-    The torque rows of `wrench` (physical units) are divided by ρ as there.
+    The torque rows of `wrench` (physical units) are divided by ρ as there
+    (docs/conventions.md, "Equilibrium").
     """
     _, g = setup(contacts, cone, center, scale)
     basis, W, rho = g.basis, g.W, g.scale
@@ -49,25 +54,36 @@ def equilibrium_program_for(contacts: ContactSet, wrench, cone="exact",
     return equilibrium_program(W, basis, w, objective, len(contacts))
 
 
-def synthesis_program(candidates: ContactSet, cone="exact", margin: float = 1e-2,
+def synthesis_program(candidates: ContactSet, cone: str | int = "exact", margin: float = 1e-2,
                       max_fingers: int | None = None) -> ConicProgram:
-    """The MILP of `synthesize(method="milp")`: its optimum is the fewest fingers."""
+    """The MILP of `synthesize(method="milp")`: its optimum is the fewest fingers.
+
+    docs/conventions.md, "Existence and synthesis".
+    """
     margin, _ = check_synthesis_arguments(candidates, "milp", margin, max_fingers, None, None)
     return candidates_milp(BodyCandidates(candidates, check_cone(cone), None), margin,
                            max_fingers)[0]
 
 
-def chain_closure_program(chain: Chain, contacts: ContactSet, body) -> ConicProgram:
-    """The margin program of `chain_force_closure`, over the generalized forces."""
+def chain_closure_program(chain: Chain, contacts: ContactSet, body: ArrayLike) -> ConicProgram:
+    """The margin program of `chain_force_closure`, over the generalized forces.
+
+    ``body``: the body index of each contact (one int for all). The rows of
+    unbounded actuated joints are dropped; docs/conventions.md, "Planar chains".
+    """
     if not isinstance(chain, Chain):
         raise ValueError(f"chain must be a Chain, got {type(chain).__name__}")
     G, basis = chain.generalized_basis(contacts, body)
     return chain_margin_program(G, basis, chain.free_rows)
 
 
-def chain_synthesis_program(chain: Chain, candidates: ContactSet, body, margin: float = 1e-2,
+def chain_synthesis_program(chain: Chain, candidates: ContactSet, body: ArrayLike,
+                            margin: float = 1e-2,
                             max_fingers: int | None = None) -> ConicProgram:
-    """The MILP of `chain_synthesize(method="milp")`."""
+    """The MILP of `chain_synthesize(method="milp")`: its optimum is the fewest contacts.
+
+    Over the chain's generalized forces; docs/conventions.md, "Planar chains".
+    """
     margin, _ = check_synthesis_arguments(candidates, "milp", margin, max_fingers, None, None)
     return candidates_milp(ChainCandidates(chain, candidates, body, None), margin,
                            max_fingers)[0]

@@ -2,7 +2,7 @@
 
 `hard_grasp` computes, in one numba-compiled call, what `reference`,
 `ContactSet.tangent_frame`, `cone_basis`, `basis_wrenches` and the Gram
-screen of `analysis.wrench_rank` compute with numpy for a grasp whose
+screen of `closure.rank.wrench_rank` compute with numpy for a grasp whose
 contacts are all hard with μ > 0 in space:
 
 - c = mean of the points, ρ = max ‖pᵢ − c‖ (1 below 1e-12), unless given;
@@ -33,6 +33,7 @@ import threading
 import warnings
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .cones import hard_basis_of
 from .contacts import ContactSet, check_reference
@@ -47,12 +48,15 @@ _ENABLED = _HAVE_NUMBA and os.environ.get("CLOSURE_JIT", "1").strip().lower() no
 _LOCK = threading.Lock()
 
 
-def enabled():
-    """True when the compiled path is available and not switched off."""
+def enabled() -> bool:
+    """True when the compiled path is available and not switched off.
+
+    `closure.wrenches.grasp_arrays` asks it before taking the compiled path.
+    """
     return _ENABLED
 
 
-def set_enabled(flag):
+def set_enabled(flag: bool) -> bool:
     """Switch the compiled path on or off in this process; returns the previous state.
 
     Worker processes started afterwards (spawn, forkserver) read
@@ -139,8 +143,13 @@ _NO_CENTER.flags.writeable = False
 _compiled = None
 
 
-def hard_grasp(points, normals, mu, m: int, center=None, scale=None) -> GraspArrays:
+def hard_grasp(points: ArrayLike, normals: ArrayLike, mu: ArrayLike, m: int,
+               center: ArrayLike | None = None, scale: float | None = None) -> GraspArrays:
     """Reference, cone basis, wrench matrix and Gram eigenvalues of hard spatial contacts.
+
+    One compiled call computes the formulas of the module docstring
+    (docs/conventions.md, "Friction cones" and "Wrenches"), with every
+    argument validated here.
 
     Parameters
     ----------
@@ -208,7 +217,8 @@ def _real(value, name):
     return arr
 
 
-def hard_grasp_of(contacts: ContactSet, cone, center=None, scale=None) -> GraspArrays | None:
+def hard_grasp_of(contacts: ContactSet, cone: str | int, center: np.ndarray | None = None,
+                  scale: float | None = None) -> GraspArrays | None:
     """`hard_grasp` of a `ContactSet` with ``contacts.all_hard``, or None without numba.
 
     ``cone`` is "exact" or an int m ≥ 3, as `closure.cones.check_cone` returns
@@ -232,7 +242,7 @@ def hard_grasp_of(contacts: ContactSet, cone, center=None, scale=None) -> GraspA
     return _arrays_of(raw, len(contacts), cone)
 
 
-def warm():
+def warm() -> bool:
     """Compile (or load from the disk cache) the kernel now, when enabled; True if ready.
 
     For processes that fork workers: a parent that warmed the kernel hands

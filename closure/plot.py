@@ -1,4 +1,4 @@
-"""Pictures of planar grasps: the shape (or a chain of bodies), its candidate contacts, the fingers.
+"""Pictures of planar grasps: the shape (or a chain of bodies), candidate contacts, the fingers.
 
 matplotlib is optional (``pip install closure-toolkit[plot]``) and imported
 only when a picture is drawn. Without an ``ax`` the figure is a plain
@@ -9,9 +9,20 @@ it saves without a display and shows inline in Jupyter; pass
 
 from __future__ import annotations
 
+import os
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .contacts import HARD, ContactSet
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from .chains import Chain
+    from .shapes import Shape
 
 
 def _matplotlib():
@@ -35,13 +46,15 @@ def _planar(contacts, name):
     return contacts
 
 
-def plot_planar(shape=None, candidates=None, fingers=None, cone_length=None, ax=None, path=None,
-                title=None):
+def plot_planar(shape: Shape | None = None, candidates: ContactSet | None = None,
+                fingers: ContactSet | None = None, cone_length: float | None = None,
+                ax: Axes | None = None, path: str | os.PathLike | None = None,
+                title: str | None = None) -> Figure:
     """Draw a planar shape, candidate contacts and fingers with their friction cones.
 
     Convention: a finger at p with inward normal n and friction μ is drawn
     as a marker at p with an arrow from p − L n to p (the push of the finger),
-    and, when μ > 0, the filled wedge {p − s (n + α μ t) : 0 ≤ s ≤ 1·L, |α| ≤ 1}
+    and, when μ > 0, the filled wedge {p − s (n + α μ t) : 0 ≤ s ≤ L, |α| ≤ 1}
     (t = n turned by +90°): the cone of forces the finger can apply, drawn
     outside the object with its apex at the contact, so that every force in
     it points in through p. L = cone_length (default 0.25 · shape.size, or
@@ -54,10 +67,14 @@ def plot_planar(shape=None, candidates=None, fingers=None, cone_length=None, ax=
         2D point cloud (its points).
     candidates, fingers : ContactSet, optional
         Candidates as small dots; fingers as larger markers, arrows and cones.
+    cone_length : float, optional
+        L above.
     ax : matplotlib Axes, optional
         Draw here; default a new Figure.
     path : str or path-like, optional
         Save the figure there (format from the extension).
+    title : str, optional
+        The axes' title.
 
     Returns
     -------
@@ -73,22 +90,23 @@ def plot_planar(shape=None, candidates=None, fingers=None, cone_length=None, ax=
         if shape is not None:
             cone_length = 0.25 * shape.size
         else:
-            pts = np.vstack([c.points for c in (candidates, fingers) if c is not None] or [np.zeros((1, 2))])
+            pts = np.vstack([c.points for c in (candidates, fingers) if c is not None]
+                            or [np.zeros((1, 2))])
             spread = float(np.linalg.norm(pts - pts.mean(axis=0), axis=1).max())
             cone_length = 0.25 * (spread if spread > 0 else 1.0)
     L = float(cone_length)
 
     if shape is not None:
         if hasattr(shape, "outline"):
-            ax.add_patch(PolygonPatch(shape.outline(), closed=True, facecolor="0.92", edgecolor="0.2",
-                                      linewidth=1.5, zorder=1))
+            ax.add_patch(PolygonPatch(shape.outline(), closed=True, facecolor="0.92",
+                                      edgecolor="0.2", linewidth=1.5, zorder=1))
         else:
-            ax.plot(shape.points[:, 0], shape.points[:, 1], ".", color="0.4", markersize=3, zorder=1,
-                    label="boundary points")
+            ax.plot(shape.points[:, 0], shape.points[:, 1], ".", color="0.4", markersize=3,
+                    zorder=1, label="boundary points")
         ax.plot(*shape.centroid, "+", color="0.3", markersize=10, zorder=2)
     if candidates is not None and len(candidates):
-        ax.plot(candidates.points[:, 0], candidates.points[:, 1], ".", color="tab:blue", markersize=3,
-                zorder=3, label=f"candidates ({len(candidates)})")
+        ax.plot(candidates.points[:, 0], candidates.points[:, 1], ".", color="tab:blue",
+                markersize=3, zorder=3, label=f"candidates ({len(candidates)})")
     if fingers is not None and len(fingers):
         _draw_fingers(ax, fingers, L, PolygonPatch)
         ax.plot(fingers.points[:, 0], fingers.points[:, 1], "o", color="tab:red", markersize=7,
@@ -132,8 +150,10 @@ def _finish(fig, ax, title, path, legend=None):
     return fig
 
 
-def plot_chain(chain, candidates=None, body=None, fingers=None, finger_body=None, ax=None,
-               path=None, title=None):
+def plot_chain(chain: Chain, candidates: ContactSet | None = None, body: ArrayLike | None = None,
+               fingers: ContactSet | None = None, finger_body: ArrayLike | None = None,
+               ax: Axes | None = None, path: str | os.PathLike | None = None,
+               title: str | None = None) -> Figure:
     """Draw a planar chain: its bodies, joints, candidates and chosen contacts.
 
     Body b is drawn in colour C<b> (matplotlib's cycle): its outline
@@ -144,7 +164,8 @@ def plot_chain(chain, candidates=None, body=None, fingers=None, finger_body=None
     when μ > 0, friction wedges — with markers in their body's colour
     (`finger_body`, e.g. ``body[synthesis.indices]``).
     Arrows are 0.25 × the mean body size long (0.25 × the spread of the
-    joints and contacts without bodies).
+    joints and contacts without bodies). ``ax``, ``path`` and ``title`` as
+    for `plot_planar`.
 
     Returns
     -------
@@ -199,6 +220,6 @@ def plot_chain(chain, candidates=None, body=None, fingers=None, finger_body=None
                                                   "bbox_to_anchor": (0.5, -0.08)})
 
 
-def plot_contacts(contacts, **kwargs):
+def plot_contacts(contacts: ContactSet, **kwargs: object) -> Figure:
     """Draw contacts as fingers (with cones): ``plot_planar(fingers=contacts, **kwargs)``."""
     return plot_planar(fingers=contacts, **kwargs)

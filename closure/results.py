@@ -22,8 +22,9 @@ class ClosureResult:
     margin : float
         The program's value s*: the largest uniform weight every cone axis
         carries in an internal force with unit total normal force. −inf when
-        no internal force with unit normal total exists. Closed ⇔
-        margin > tol and rank = d_w.
+        no internal force with unit normal total exists; NaN when rank W < d_w
+        (decided by the SVD, no program solved). Closed ⇔ margin > tol and
+        rank = d_w.
     forces : (k, d) array or None
         The internal contact forces of the certificate (closed), per contact.
     torsion : (k,) array or None
@@ -36,12 +37,22 @@ class ClosureResult:
     rank : int
         Rank of the wrench matrix; d_w is needed.
     wrench_dim : int
+        d_w, the number of rows of W (for a chain: the generalized-force
+        rows kept).
     cone : 'exact' or int
+        The friction cone model used.
     center : array, scale : float
         Torque reference c and scale ρ of the wrenches.
     backend : str
-        The backend that answered, or "nullspace".
+        The backend that answered, or "rank" / "nullspace" when no solver
+        was needed.
     tol : float
+        The margin threshold of the decision.
+
+    Notes
+    -----
+    docs/conventions.md, "Force closure" and "Certificates". ``bool(result)``
+    is `closed`.
     """
 
     closed: bool
@@ -58,12 +69,13 @@ class ClosureResult:
     backend: str
     tol: float
 
-    def __bool__(self):
+    def __bool__(self) -> bool:
         return bool(self.closed)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return (f"ClosureResult(closed={self.closed}, margin={self.margin:.4g}, "
-                f"rank={self.rank}/{self.wrench_dim}, cone={self.cone!r}, backend={self.backend!r})")
+                f"rank={self.rank}/{self.wrench_dim}, cone={self.cone!r}, "
+                f"backend={self.backend!r})")
 
 
 @dataclass(frozen=True, repr=False)
@@ -77,6 +89,8 @@ class EquilibriumResult:
     forces : (k, d) array or None
         Contact forces with Σ wrench(fᵢ) + w_ext = 0 (feasible).
     torsion : (k,) array or None
+        Torsional moments of the forces about the normals (soft contacts;
+        else 0).
     max_normal : float
         The largest normal force of `forces` (nan when infeasible).
     objective : str
@@ -88,7 +102,14 @@ class EquilibriumResult:
         that no forces in the cones balance w_ext. u is in the units of the
         load as passed (force, torque about `center`), not the scaled ones.
     solution : solvers.Solution
+        The solver's answer.
     cone, center, scale, backend : conventions used
+        Friction cone model, torque reference c and scale ρ, and the
+        backend that answered.
+
+    Notes
+    -----
+    docs/conventions.md, "Equilibrium". ``bool(result)`` is `feasible`.
     """
 
     feasible: bool
@@ -104,9 +125,10 @@ class EquilibriumResult:
     scale: float
     backend: str
 
-    def __bool__(self):
+    def __bool__(self) -> bool:
         return bool(self.feasible)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return (f"EquilibriumResult(feasible={self.feasible}, max_normal={self.max_normal:.4g}, "
-                f"objective={self.objective!r}, residual={self.residual:.2e}, backend={self.backend!r})")
+                f"objective={self.objective!r}, residual={self.residual:.2e}, "
+                f"backend={self.backend!r})")

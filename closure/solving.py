@@ -13,6 +13,8 @@ The one home of the toolkit's solver-reuse policy:
 
 from __future__ import annotations
 
+from collections.abc import Callable, Hashable
+
 import solvers
 
 #: Settings of the pooled solvers, per backend. The pooled programs' columns
@@ -20,10 +22,10 @@ import solvers
 #: off, which also makes a reused solver's answer the same, to the last bit,
 #: as a fresh one's with these settings whatever grasp it was made for;
 #: presolve is off so that Clarabel accepts data updates; iterative
-#: refinement is off, which costs no accuracy on these programs (checked on
-#: thousands of random grasps against solves at 1e-11, and every answer is
-#: re-checked in numpy anyway) and detects infeasibility more reliably.
-#: Tolerances are the backend's defaults (or the user's).
+#: refinement is off: on these well-scaled programs it adds no accuracy that
+#: the numpy re-check of every answer needs, and infeasibility is detected
+#: more reliably without it. Tolerances are the backend's defaults (or the
+#: user's).
 FAST_SETTINGS = {"clarabel": {"presolve_enable": False, "equilibrate_enable": False,
                               "iterative_refinement_enable": False}}
 
@@ -42,7 +44,11 @@ def backend_order(kind: solvers.ProgramClass, solver: str | None) -> tuple[str, 
 
 
 def options_key(options: dict) -> tuple | None:
-    """A hashable key of solver options (part of a pool key), or None when they have none."""
+    """A hashable key of solver options (part of a pool key); None when one is unhashable.
+
+    ``()`` for no options. None tells the caller to use a fresh solver
+    instead of a pooled one.
+    """
     if not options:
         return ()
     try:
@@ -53,8 +59,12 @@ def options_key(options: dict) -> tuple | None:
     return key
 
 
-def take(pool: solvers.PreparedPool, key, build, backend: str, options: dict):
+def take(pool: solvers.PreparedPool, key: Hashable, build: Callable[[], solvers.ConicProgram],
+         backend: str, options: dict) -> tuple[solvers.PreparedSolver, bool]:
     """A prepared solver of ``key`` from the pool, else a new one; returns (prepared, fresh).
+
+    Pooling saves the backend's setup and symbolic factorisation for grasps of
+    one program structure (only the numbers of A, b or q differ).
 
     A new one is ``solvers.prepare(build(), backend)`` with the backend's
     `FAST_SETTINGS` under the user's options. Give it back with

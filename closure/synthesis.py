@@ -20,8 +20,10 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 import solvers
 
@@ -33,11 +35,19 @@ from .programs import milp_program, simplex_vertices, sparse_program, support_pr
 from .results import ClosureResult
 from .wrenches import basis_wrenches, reference
 
+if TYPE_CHECKING:
+    from collections.abc import Callable, Iterable, Sequence
+
+    from .certificates import Certificate
+    from .chains import ChainCandidates
+    from .shapes import Shape
+
 #: edges of the inscribed cone that the LP/MILP steps use for exact 3D cones
 SPATIAL_EDGES = 8
 #: smallest MILP margin ε: below it the targets ε·v_k come within the MILP
 #: solvers' feasibility tolerance (~1e-6) of λ = 0, which then passes as feasible
 MIN_MARGIN = 1e-4
+#: the methods of `synthesize` and `chain_synthesize`
 METHODS = ("greedy", "sparse", "milp")
 
 
@@ -48,11 +58,18 @@ class Existence:
     Attributes
     ----------
     exists : bool
+        Whether all candidates together are force closed.
     result : ClosureResult
         Force closure of all candidates together; when no grasp exists its
         certificate is the wrench no candidate can resist (e.g. a torque
         about the axis of a frictionless surface of revolution).
     candidates : ContactSet
+        The candidates tested (a shape's sample).
+
+    Notes
+    -----
+    docs/conventions.md, "Existence and synthesis". ``bool(existence)`` is
+    `exists`.
     """
 
     exists: bool
@@ -60,13 +77,14 @@ class Existence:
     candidates: ContactSet
 
     @property
-    def certificate(self):
+    def certificate(self) -> Certificate:
+        """The certificate of `result`: an internal force, or the wrench no candidate resists."""
         return self.result.certificate
 
-    def __bool__(self):
+    def __bool__(self) -> bool:
         return bool(self.exists)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return (f"Existence(exists={self.exists}, candidates={len(self.candidates)}, "
                 f"margin={self.result.margin:.3g}, backend={self.result.backend!r})")
 
@@ -87,6 +105,7 @@ class Synthesis:
         max_fingers, margin or time limit), of all the candidates, whose
         certificate then tells whether any grasp exists at all.
     method : str
+        "greedy", "sparse" or "milp".
     solves : int
         Programs solved: the support LPs and closure tests of greedy, the
         reweighted LPs and closure tests of sparse, the one MILP of milp.
@@ -96,6 +115,11 @@ class Synthesis:
         Branch-and-bound nodes of milp, where the backend reports them.
     optimal : bool
         True only for ``milp`` when the solver proved the minimum.
+
+    Notes
+    -----
+    docs/conventions.md, "Existence and synthesis". ``len(synthesis)`` is the
+    number of fingers chosen.
     """
 
     indices: np.ndarray
@@ -123,12 +147,12 @@ class Synthesis:
             return int(self.nodes or 0)
         return self.solves
 
-    def __len__(self):
+    def __len__(self) -> int:
         return int(self.indices.size)
 
-    def __repr__(self):
-        return (f"Synthesis({self.method}: {self.indices.size} fingers, closed={self.result.closed}, "
-                f"optimal={self.optimal}, solves={self.solves})")
+    def __repr__(self) -> str:
+        return (f"Synthesis({self.method}: {self.indices.size} fingers, "
+                f"closed={self.result.closed}, optimal={self.optimal}, solves={self.solves})")
 
 
 def _candidates(shape_or_candidates, n, spacing, friction, model, torsion, seed, where):
@@ -150,10 +174,18 @@ def _is_point_cloud(shape):
     return isinstance(shape, PointCloud)
 
 
-def exists_closure(shape_or_candidates, n=None, spacing=None, cone="exact", friction=0.0,
-                   model="auto", torsion=0.0, seed=None, where=None, solver=None, tol=1e-9,
-                   **options) -> Existence:
+def exists_closure(shape_or_candidates: Shape | ContactSet, n: int | None = None,
+                   spacing: float | None = None, cone: str | int = "exact",
+                   friction: ArrayLike = 0.0, model: str | ArrayLike = "auto",
+                   torsion: ArrayLike = 0.0, seed: int | np.random.Generator | None = None,
+                   where: Iterable[int] | Callable[[np.ndarray], np.ndarray] | None = None,
+                   solver: str | None = None, tol: float = 1e-9,
+                   **options: object) -> Existence:
     """Whether a closure grasp exists: force closure of all candidates at once.
+
+    Adding fingers never breaks closure, so some subset of the candidates
+    closes exactly when all of them do (Mishra, Schwartz and Sharir's
+    "fingers everywhere"; docs/conventions.md, "Existence and synthesis").
 
     Parameters
     ----------
@@ -163,7 +195,13 @@ def exists_closure(shape_or_candidates, n=None, spacing=None, cone="exact", fric
         is given; every point of a point cloud); a ContactSet is used as it is.
     cone, solver, options
         As for `force_closure`. tol defaults to 1e-9 since the margin of N
-        candidates is at most 1/N.
+        generators is at most 1/N.
+
+    Returns
+    -------
+    Existence
+        With the closure result of all candidates, whose certificate is the
+        unresisted wrench when no grasp exists.
     """
     candidates = _candidates(shape_or_candidates, n, spacing, friction, model, torsion, seed,
                              where)
@@ -180,7 +218,7 @@ class BodyCandidates:
     finger lower bound (`finger_bound`).
     """
 
-    def __init__(self, candidates: ContactSet, cone, solver: str | None):
+    def __init__(self, candidates: ContactSet, cone: str | int, solver: str | None) -> None:
         self.candidates, self.cone, self.solver = candidates, cone, solver
 
     def lp(self) -> tuple[ConeBasis, np.ndarray]:
@@ -191,7 +229,7 @@ class BodyCandidates:
         c, rho = reference(C)
         return basis, basis_wrenches(C, basis, c, rho)
 
-    def closure(self, indices, tol: float) -> ClosureResult:
+    def closure(self, indices: ArrayLike | None, tol: float) -> ClosureResult:
         """`force_closure` of the candidates at ``indices`` (None: all)."""
         subset = self.candidates if indices is None else self.candidates[np.asarray(indices)]
         return force_closure(subset, cone=self.cone, solver=self.solver, tol=tol)
@@ -228,14 +266,19 @@ def _support_reduction(system):
     return np.flatnonzero(used), solves
 
 
-def prune_redundant(candidates, indices=None, cone="exact", solver=None, tol=1e-7, order=None):
+def prune_redundant(candidates: ContactSet, indices: ArrayLike | None = None,
+                    cone: str | int = "exact", solver: str | None = None, tol: float = 1e-7,
+                    order: Sequence[int] | None = None) -> tuple[np.ndarray, int]:
     """Delete redundant fingers one at a time until none is (the GRASP loop).
 
     A finger is redundant when the others still close the object. Starting
-    from `indices` (default: all candidates), each finger in turn is removed
-    if the rest still closes; the result has no redundant finger. For
-    frictionless contacts it ends with at most 2·d_w fingers (a minimal
-    positive spanning set of R^d has at most 2d vectors, Steinitz).
+    from `indices` (default: all candidates), each finger in turn (in
+    ``order``, default the order of `indices`) is removed if the rest still
+    closes (`force_closure` with `cone`, `solver` and `tol`); the result has
+    no redundant finger. For frictionless contacts it ends with at most
+    2·d_w fingers (a minimal positive spanning set of R^d has at most 2d
+    vectors, Steinitz). Mishra, Schwartz and Sharir; docs/conventions.md,
+    "Existence and synthesis".
 
     Returns
     -------
@@ -319,8 +362,13 @@ def finger_lower_bound(candidates: ContactSet, d_w: int) -> int:
     return int(np.ceil((d_w + 1) / s))
 
 
-def candidates_milp(system, margin: float, max_fingers: int | None = None):
-    """`closure.programs.milp_program` of a candidate system; returns (program, first z)."""
+def candidates_milp(system: BodyCandidates | ChainCandidates, margin: float,
+                    max_fingers: int | None = None) -> tuple[solvers.ConicProgram, int]:
+    """`closure.programs.milp_program` of a candidate system; returns (program, first z).
+
+    The finger lower bound is the system's `finger_bound`; ``first z`` is the
+    index of the first binary variable z_i.
+    """
     basis, W = system.lp()
     return milp_program(W, basis.owner, len(system.candidates), margin,
                         system.finger_bound(W.shape[0]), max_fingers)
@@ -344,8 +392,14 @@ def _number(value, name):
         raise ValueError(f"{name} must be a number, got {value!r}") from None
 
 
-def check_synthesis_arguments(candidates, method, margin, max_fingers, time_limit, solver):
-    """Validate what `synthesize` and `chain_synthesize` share; returns (margin, time_limit)."""
+def check_synthesis_arguments(candidates: ContactSet, method: str, margin: float,
+                              max_fingers: int | None, time_limit: float | None,
+                              solver: str | None) -> tuple[float, float | None]:
+    """Validate what `synthesize` and `chain_synthesize` share; returns (margin, time_limit).
+
+    Both as floats; a ValueError names the first bad argument (a margin below
+    `MIN_MARGIN`, max_fingers with a method other than milp, ...).
+    """
     if not isinstance(candidates, ContactSet):
         raise ValueError(f"candidates must be a ContactSet, got {type(candidates).__name__}")
     if method not in METHODS:
@@ -369,8 +423,9 @@ def check_synthesis_arguments(candidates, method, margin, max_fingers, time_limi
     return margin, time_limit
 
 
-def synthesize(candidates, method="greedy", cone="exact", margin=1e-2, max_fingers=None,
-               solver=None, time_limit=None, tol=1e-7) -> Synthesis:
+def synthesize(candidates: ContactSet, method: str = "greedy", cone: str | int = "exact",
+               margin: float = 1e-2, max_fingers: int | None = None, solver: str | None = None,
+               time_limit: float | None = None, tol: float = 1e-7) -> Synthesis:
     """A closing subset of the candidates, with as few fingers as the method can.
 
     Parameters
@@ -396,12 +451,19 @@ def synthesize(candidates, method="greedy", cone="exact", margin=1e-2, max_finge
         no such grasp exists.
     time_limit : float, optional
         Seconds for the MILP; `optimal` says whether the minimum was proven.
+    cone, solver, tol
+        As for `force_closure`: the cone and backend of the closure tests
+        and of the final re-check.
 
     Returns
     -------
     Synthesis
         Re-checked with `force_closure`; empty indices when no closure grasp
         exists on the candidates (the result then holds the certificate).
+
+    Notes
+    -----
+    docs/conventions.md, "Existence and synthesis" has the programs.
     """
     cone = check_cone(cone)
     margin, time_limit = check_synthesis_arguments(candidates, method, margin, max_fingers,
@@ -410,9 +472,15 @@ def synthesize(candidates, method="greedy", cone="exact", margin=1e-2, max_finge
                          time_limit, tol)
 
 
-def run_synthesis(system, method: str, margin: float = 1e-2, max_fingers: int | None = None,
-                  time_limit: float | None = None, tol: float = 1e-7) -> Synthesis:
-    """`synthesize` on any candidate system (`BodyCandidates`, `chains.ChainCandidates`)."""
+def run_synthesis(system: BodyCandidates | ChainCandidates, method: str, margin: float = 1e-2,
+                  max_fingers: int | None = None, time_limit: float | None = None,
+                  tol: float = 1e-7) -> Synthesis:
+    """`synthesize` on any candidate system (`BodyCandidates`, `chains.ChainCandidates`).
+
+    Arguments already checked (`check_synthesis_arguments`). All candidates
+    are tested first (tol at most 1e-9, as in `exists_closure`); when they do
+    not close, the result has no fingers and their certificate.
+    """
     candidates = system.candidates
     everything = system.closure(None, min(tol, 1e-9))
     if not everything.closed:

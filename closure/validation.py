@@ -14,6 +14,9 @@ def real_number(value, name: str, minimum: float | None = None, strict: bool = F
     refuse them for numeric parameters; the ValueError names ``name`` and
     what was expected.
     """
+    if type(value) is float and math.isfinite(value) and (
+            minimum is None or value > minimum or (value == minimum and not strict)):
+        return value
     bound = "" if minimum is None else f" {'>' if strict else '>='} {minimum:g}"
     expected = f"{name} must be a finite number{bound}, got {value!r}"
     if isinstance(value, (bool, np.bool_, str, bytes, complex, np.complexfloating)):

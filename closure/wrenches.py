@@ -2,8 +2,9 @@
 
 The wrench of a force f at p is (f, (p − c) × f / ρ), with reference point c
 and torque scale ρ > 0; a pure moment τ (about the normal of a soft contact)
-contributes (0, τ n / ρ). Defaults (docs/conventions.md, "Wrenches"): the contacts' own `center`
-and `scale` (a shape's centroid and size, set by `sample_boundary`), else
+contributes (0, τ n / ρ). Defaults (docs/conventions.md, "Wrenches"): the
+contacts' own `center` and `scale` (a shape's centroid and size, set by
+`sample_boundary`), else
 c = the mean of the contact points and ρ = the largest ‖p_i − c‖ (1 when
 all contacts sit at c). Closure does not depend on c or ρ;
 metrics do, so results carry the c and ρ used.
@@ -15,6 +16,7 @@ import math
 from typing import NamedTuple
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from . import kernels
 from .cones import ConeBasis, check_cone, cone_basis
@@ -24,7 +26,19 @@ from .tolerances import MIN_SCALE
 
 
 class WrenchMatrix(NamedTuple):
-    """A matrix of wrench columns with the conventions that made it."""
+    """A matrix of wrench columns with the conventions that made it.
+
+    Attributes
+    ----------
+    matrix : (d_w, N) array
+        The wrench columns (f, (p − c) × f / ρ).
+    contact : (N,) int array
+        The contact each column belongs to.
+    center : (d,) array
+        Torque reference point c.
+    scale : float
+        Torque scale ρ.
+    """
 
     matrix: np.ndarray
     contact: np.ndarray
@@ -32,8 +46,14 @@ class WrenchMatrix(NamedTuple):
     scale: float
 
 
-def reference(contacts: ContactSet, center=None, scale=None) -> tuple[np.ndarray, float]:
-    """The torque reference point c and scale ρ (see the module docstring)."""
+def reference(contacts: ContactSet, center: ArrayLike | None = None,
+              scale: float | None = None) -> tuple[np.ndarray, float]:
+    """The torque reference point c and scale ρ of a grasp.
+
+    Given values first (validated by `check_reference`), then the contacts'
+    own, else the mean of the points and their largest distance from c (1
+    when every contact sits at c); docs/conventions.md, "Wrenches".
+    """
     d = contacts.dim
     k = len(contacts)
     center, scale = check_reference(center, scale, d)
@@ -55,7 +75,8 @@ def reference(contacts: ContactSet, center=None, scale=None) -> tuple[np.ndarray
     return c, rho
 
 
-def grasp_arrays(contacts: ContactSet, cone="exact", center=None, scale=None) -> GraspArrays:
+def grasp_arrays(contacts: ContactSet, cone: str | int = "exact",
+                 center: ArrayLike | None = None, scale: float | None = None) -> GraspArrays:
     """The reference (c, ρ), cone basis and wrench matrix W of a grasp.
 
     The one place the computing path is chosen: all-hard spatial grasps go
@@ -77,10 +98,14 @@ def grasp_arrays(contacts: ContactSet, cone="exact", center=None, scale=None) ->
     return GraspArrays(c, rho, basis, basis_wrenches(contacts, basis, c, rho))
 
 
-def wrenches(points, forces, center, scale, moments=None, axes=None):
+def wrenches(points: np.ndarray, forces: np.ndarray, center: np.ndarray, scale: float,
+             moments: np.ndarray | None = None, axes: np.ndarray | None = None) -> np.ndarray:
     """Columns (f, (p − c) × f / ρ [+ τ·axis / ρ]) for rows of points and forces.
 
-    Returns a (d_w, N) array: 3 rows in the plane, 6 in space.
+    ``points`` and ``forces`` are (N, d); in space, ``moments`` (N,) are pure
+    moments τ about the unit ``axes`` (N, 3) (a soft contact's normal).
+    Returns a (d_w, N) array: 3 rows in the plane, 6 in space
+    (docs/conventions.md, "Wrenches").
     """
     r = points - center
     if points.shape[1] == 2:
@@ -108,8 +133,13 @@ def _block_wrenches(points, forces, center, scale, r):
     return (forces.reshape(k, r, 3) @ maps).reshape(k * r, 6).T
 
 
-def basis_wrenches(contacts: ContactSet, basis: ConeBasis, center, scale):
-    """The (d_w, N) wrench matrix of a cone basis's columns."""
+def basis_wrenches(contacts: ContactSet, basis: ConeBasis, center: np.ndarray,
+                   scale: float) -> np.ndarray:
+    """The (d_w, N) wrench matrix W of a cone basis's columns, about c = ``center``.
+
+    Column j is the wrench of ``basis.forces[j]`` at its owner's point (plus
+    its moment about the owner's normal); the matrix of every program.
+    """
     owner = basis.owner
     if basis.block and contacts.dim == 3:
         return _block_wrenches(contacts.points, basis.forces, center, scale, basis.block)
@@ -119,7 +149,8 @@ def basis_wrenches(contacts: ContactSet, basis: ConeBasis, center, scale):
                     basis.moments, contacts.normals[owner])
 
 
-def wrench_matrix(contacts: ContactSet, cone="exact", center=None, scale=None) -> WrenchMatrix:
+def wrench_matrix(contacts: ContactSet, cone: str | int = "exact",
+                  center: ArrayLike | None = None, scale: float | None = None) -> WrenchMatrix:
     """The grasp map (cone="exact") or the matrix of cone-edge wrenches (cone=m).
 
     For cone="exact" the columns are the wrenches of the unit basis forces of
@@ -128,6 +159,7 @@ def wrench_matrix(contacts: ContactSet, cone="exact", center=None, scale=None) -
     `ContactSet.tangent_frame` (in the plane: (n, t)). For cone=m they are
     the wrenches of the inscribed edges n + μ (cos θ_j u + sin θ_j v), and of
     (edge, ±γ) for soft contacts; in the plane always the two edges n ± μt.
+    docs/conventions.md, "Generators and normalisation".
 
     Returns
     -------

@@ -19,7 +19,6 @@ import os
 import sys
 import time
 
-
 try:
     import closure  # noqa: F401
 except ImportError:  # run from a clone without installing
@@ -46,7 +45,8 @@ def describe(name, plan, labels, seconds):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--out", default="fixture.png", help="picture to write (default fixture.png)")
+    parser.add_argument("--out", default="fixture.png",
+                        help="picture to write (default fixture.png)")
     parser.add_argument("--edges", type=int, nargs="+", default=DEFAULT_EDGES,
                         help=f"edges that may carry locators (default {DEFAULT_EDGES})")
     parser.add_argument("--n", type=int, default=60, help="candidate locators (default 60)")

@@ -55,7 +55,8 @@ def existence_table(n):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", default="grasps.png", help="picture to write (default grasps.png)")
-    parser.add_argument("--friction", type=float, default=0.4, help="Coulomb friction (default 0.4)")
+    parser.add_argument("--friction", type=float, default=0.4,
+                        help="Coulomb friction (default 0.4)")
     parser.add_argument("--n", type=int, default=80, help="candidates on the polygon (default 80)")
     args = parser.parse_args(argv)
 
@@ -67,7 +68,8 @@ def main(argv=None):
     print(f"  {'method':<8} {'fingers':>7} {'margin':>8} {'seconds':>8}  optimal")
     # warm up (imports, first solver calls) so that the seconds compare the methods
     for method in ("greedy", "sparse", "milp"):
-        synthesize(shapes.box([2.0, 1.0]).sample_boundary(n=12, friction=args.friction), method=method)
+        synthesize(shapes.box([2.0, 1.0]).sample_boundary(n=12, friction=args.friction),
+                   method=method)
     plans = {}
     for method in ("greedy", "sparse", "milp"):
         t = time.perf_counter()
@@ -76,7 +78,8 @@ def main(argv=None):
         # every plan is re-checked by synthesize; check once more here, from scratch
         assert force_closure(candidates[plan.indices]).closed
         plans[method] = plan
-        print(f"  {method:<8} {len(plan):>7} {plan.result.margin:>8.4f} {seconds:>8.3f}  {plan.optimal}")
+        print(f"  {method:<8} {len(plan):>7} {plan.result.margin:>8.4f} {seconds:>8.3f}  "
+              f"{plan.optimal}")
     print("  (margin: force-closure margin s* of the chosen fingers; milp minimises the number of\n"
           "   fingers subject to its robustness margin eps = 1e-2, it does not maximise s*)")
 

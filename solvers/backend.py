@@ -194,6 +194,7 @@ class PendingPreparedSolver(PreparedSolver):
 
     @program.setter
     def program(self, value: ConicProgram) -> None:
+        """Set a whole new program; the subclass's `_program_set` brings its solver in step."""
         self._program, self._pending = value, {}
         self._program_set(value)
 

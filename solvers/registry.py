@@ -255,12 +255,7 @@ def solve(program: ConicProgram, backend: str | None = None, **options: Any) -> 
         cannot be translated for the solver.
     """
     chosen = _resolve(program, backend)
-    try:
-        return chosen.solve(program, options)
-    except (SolverError, InputError):
-        raise
-    except Exception as exc:
-        raise backend_failure(chosen.name, "solve", exc) from exc
+    return _guarded(chosen, "solve", chosen.solve, program, options)
 
 
 def prepare(program: ConicProgram, backend: str | None = None, **options: Any) -> PreparedSolver:
@@ -271,9 +266,14 @@ def prepare(program: ConicProgram, backend: str | None = None, **options: Any) -
     Raises as `solve` does.
     """
     chosen = _resolve(program, backend)
+    return _guarded(chosen, "prepare", chosen.prepare, program, options)
+
+
+def _guarded(backend: Backend, action: str, call, *args):
+    """``call(*args)``, with anything but SolverError and InputError raised as SolverError."""
     try:
-        return chosen.prepare(program, options)
+        return call(*args)
     except (SolverError, InputError):
         raise
     except Exception as exc:
-        raise backend_failure(chosen.name, "prepare", exc) from exc
+        raise backend_failure(backend.name, action, exc) from exc

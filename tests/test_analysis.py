@@ -11,13 +11,26 @@ import numpy as np
 import pytest
 
 import solvers
-from closure import (CertificateError, ClosureResult, ContactSet, equilibrium, examples,
-                     force_closure, form_closure)
-from closure import analysis
+from closure import (
+    CertificateError,
+    ClosureResult,
+    ContactSet,
+    analysis,
+    equilibrium,
+    examples,
+    force_closure,
+    form_closure,
+)
 from solvers import SolverError
 
-from closure_checks import (assert_closed_certificate, assert_unresisted_certificate,
-                            cube_seven_closing, cube_seven_misplaced, random_grasp)
+from closure_checks import (
+    assert_closed_certificate,
+    assert_unresisted_certificate,
+    cube_seven_closing,
+    cube_seven_misplaced,
+    random_grasp,
+)
+
 
 def antipodal(mu, center=(0.0, 0.0), half=1.0):
     """Fingers at the middles of the left and right sides of a square of side 2·half."""
@@ -396,7 +409,7 @@ def test_margin_above_what_its_forces_reach_is_retried(monkeypatch):
         x[-1] = 1.0
         return solvers.Solution(solvers.Status.OPTIMAL, x, None, -1.0, backend)
 
-    monkeypatch.setattr(analysis, "_pooled_margin", lambda W, basis, name, options, values=None: overclaim(
+    monkeypatch.setattr(analysis, "_pooled_margin", lambda W, basis, name, options: overclaim(
         W.shape[1] + 1, name))
     real_solve = solvers.solve
     monkeypatch.setattr(solvers, "solve", lambda p, backend=None, **o: (
@@ -409,7 +422,8 @@ def test_margin_above_what_its_forces_reach_is_retried(monkeypatch):
 def test_bad_solver_answers_everywhere_raise(monkeypatch):
     real = solvers.solve
     monkeypatch.setattr(solvers, "solve",
-                        lambda p, b=None, **o: _corrupting(real, {real(p, b, **o).backend})(p, b, **o))
+                        lambda p, b=None, **o: _corrupting(real, {real(p, b, **o).backend})(
+                            p, b, **o))
     _corrupting_pool(monkeypatch, {"clarabel"})
     with pytest.raises(CertificateError, match="certificate"):
         force_closure(examples.sphere_three(0.5), solver="clarabel")

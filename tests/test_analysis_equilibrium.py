@@ -15,6 +15,7 @@ from closure import ContactSet, EquilibriumResult, equilibrium, examples
 
 from closure_checks import cross2, generator_wrenches
 
+
 def antipodal(mu, center=(0.0, 0.0), half=1.0):
     """Fingers at the middles of the left and right sides of a square of side 2·half."""
     c = np.asarray(center, dtype=float)

@@ -13,8 +13,12 @@ from closure import ContactSet, force_closure
 from closure.cones import cone_basis
 from closure.programs import margin_program
 
-from closure_checks import (assert_closed_certificate, assert_unresisted_certificate, cross2,
-                            random_grasp)
+from closure_checks import (
+    assert_closed_certificate,
+    assert_unresisted_certificate,
+    cross2,
+    random_grasp,
+)
 
 
 # ===================================================================== fast path

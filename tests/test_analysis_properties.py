@@ -13,8 +13,13 @@ import solvers
 from closure import ContactSet, force_closure
 from solvers import ProgramClass, SolverError
 
-from closure_checks import (assert_closed_certificate, assert_unresisted_certificate, random_grasp,
-                            random_rotation, make_grasp)
+from closure_checks import (
+    assert_closed_certificate,
+    assert_unresisted_certificate,
+    make_grasp,
+    random_grasp,
+    random_rotation,
+)
 
 PROPS = settings(max_examples=30, deadline=None, derandomize=True,
                  suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])

@@ -9,9 +9,7 @@ import numpy as np
 import pytest
 
 import solvers
-from closure import solving
-from closure import force_closure
-from closure import analysis
+from closure import analysis, force_closure, solving
 from closure.programs import margin_program
 from solvers import SolverError
 

@@ -18,8 +18,7 @@ from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 import numpy as np
 import pytest
 
-from closure import ContactSet, force_closure
-from closure import batch
+from closure import ContactSet, batch, force_closure
 from closure import metrics as closure_metrics
 from closure.batch import default_chunksize, evaluate_many, process_pool, to_arrays, worker_count
 
@@ -95,7 +94,7 @@ def random_grasps(n, seed=0, k=4):
     """
     rng = np.random.default_rng(seed)
     out = []
-    for i in range(n):
+    for _ in range(n):
         p = rng.normal(size=(k, 3))
         p /= np.linalg.norm(p, axis=1, keepdims=True)
         nrm = -p + 0.6 * rng.normal(size=(k, 3))
@@ -418,7 +417,7 @@ def test_packed_chunk_round_trip():
             assert not getattr(b, attr).flags.writeable
         assert a.scale == b.scale
         assert (a.center is None and b.center is None) or np.array_equal(a.center, b.center)
-    assert batch.workers.pack_chunk(gs + ["x"])[-1] == "x"          # not all ContactSets: sent as is
+    assert batch.workers.pack_chunk(gs + ["x"])[-1] == "x"   # not all ContactSets: sent as is
     assert batch.workers.pack_chunk(gs + planar_grasps(1))[-1].dim == 2
 
 
@@ -493,7 +492,8 @@ def test_forkserver_workers_start_with_the_compiled_kernel():
     # before their first grasp, instead of importing numba and reading its cache each
     from closure import kernels
 
-    if not kernels.enabled() or "forkserver" not in __import__("multiprocessing").get_all_start_methods():
+    methods = __import__("multiprocessing").get_all_start_methods()
+    if not kernels.enabled() or "forkserver" not in methods:
         pytest.skip("needs numba and the forkserver start method")
     assert "closure.batch.warm_kernels" in batch.workers.preload_modules()
     with process_pool(2, start_method="forkserver") as ex:

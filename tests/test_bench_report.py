@@ -5,8 +5,12 @@ import math
 import numpy as np
 import pytest
 
-from benchmarks.harness.report import (charged_runtime, performance_profile,
-                                       shifted_geometric_mean, write_report)
+from benchmarks.harness.report import (
+    charged_runtime,
+    performance_profile,
+    shifted_geometric_mean,
+    write_report,
+)
 from benchmarks.harness.results import ResultsFile
 
 

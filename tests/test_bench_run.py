@@ -4,10 +4,11 @@ import csv
 
 import pytest
 
-import bench_fakes
 from benchmarks.harness.families import FAMILIES
 from benchmarks.harness.results import ResultsFile
 from benchmarks.harness.run import backends_for, plan, reference_of, run
+
+import bench_fakes
 
 ONE = dict(families=["fc_spatial_m8"], settings=["default"], quick=True, sizes=[4],
            progress=False)

@@ -3,11 +3,12 @@
 import numpy as np
 import pytest
 
-import bench_fakes
 from benchmarks.harness import worker as worker_module
 from benchmarks.harness.worker import Worker
 from closure import ContactSet
 from closure.export import force_closure_program
+
+import bench_fakes
 
 PROGRAM = force_closure_program(ContactSet([[-1, 0], [1, 0]], [[1, 0], [-1, 0]], friction=0.5))
 

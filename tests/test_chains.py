@@ -20,11 +20,25 @@ import sys
 import numpy as np
 import pytest
 
-from closure import (Chain, ContactSet, chain_equilibrium, chain_force_closure, chain_synthesize,
-                     force_closure, shapes, synthesize)
+from closure import (
+    Chain,
+    ContactSet,
+    chain_equilibrium,
+    chain_force_closure,
+    chain_synthesize,
+    force_closure,
+    shapes,
+    synthesize,
+)
 
-from chain_checks import (numeric_generalized_forces, positively_spans_with_d_plus_1, rectangles,
-                          rectangle_cloud, cloud_chain, contacts_on_clouds)
+from chain_checks import (
+    cloud_chain,
+    contacts_on_clouds,
+    numeric_generalized_forces,
+    positively_spans_with_d_plus_1,
+    rectangle_cloud,
+    rectangles,
+)
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 EXAMPLES = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "examples")
@@ -86,7 +100,7 @@ def test_never_closed_with_n_plus_2_or_fewer_frictionless_contacts(n):
     # gives (1 + a_1) w_1 + Σ_(i>1) a_i w_i = 0 with a nonzero coefficient, contradicting
     # independence. So no chain of n bodies is closed by n + 2 frictionless contacts.
     rng = np.random.default_rng(n)
-    for trial in range(20):
+    for _ in range(20):
         chain = Chain(rng.uniform(-2, 2, size=(n - 1, 2)))
         k = int(rng.integers(1, n + 3))               # 1 … n + 2 contacts
         points = rng.uniform(-3, 3, size=(k, 2))

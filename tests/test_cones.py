@@ -127,7 +127,8 @@ def test_polyhedral_edges_are_inscribed_and_evenly_spaced(m):
         # {n + μ(cos θ_j u + sin θ_j v)}.
         th = 2 * np.pi * np.arange(m) / m
         want = n + mu[i] * (np.cos(th)[:, None] * frame[i, 0] + np.sin(th)[:, None] * frame[i, 1])
-        assert np.allclose(sorted(map(tuple, np.round(E, 10))), sorted(map(tuple, np.round(want, 10))))
+        assert np.allclose(sorted(map(tuple, np.round(E, 10))),
+                           sorted(map(tuple, np.round(want, 10))))
         # the ring sums to zero: the mean edge is the normal
         assert np.allclose(E.mean(axis=0), n)
 
@@ -138,7 +139,8 @@ def test_soft_polyhedral_cone_is_the_box_prism():
     b = cone_basis(cs, m)
     assert b.is_polyhedral and b.size == 2 * m
     # each edge appears with +γ and −γ torsion: generators of ‖t‖ ≤ μc, |τ| ≤ γc
-    pairs = sorted((tuple(np.round(f, 10)), round(float(t), 10)) for f, t in zip(b.forces, b.moments))
+    pairs = sorted((tuple(np.round(f, 10)), round(float(t), 10))
+                   for f, t in zip(b.forces, b.moments))
     edges = sorted({p[0] for p in pairs})
     assert len(edges) == m
     for e in edges:
@@ -178,7 +180,8 @@ def test_hard_contacts_basis_is_in_contact_blocks(cone):
     else:
         r = cone
         theta = 2 * np.pi * np.arange(cone) / cone
-        expected = np.concatenate([[n[i] + mu[i] * (np.cos(t) * frame[i, 0] + np.sin(t) * frame[i, 1])
+        expected = np.concatenate([[n[i] + mu[i] * (np.cos(t) * frame[i, 0]
+                                                     + np.sin(t) * frame[i, 1])
                                     for t in theta] for i in range(5)])
         assert basis.soc_sizes == () and basis.n_nonneg == 5 * cone and basis.normal.all()
     assert basis.block == r

@@ -4,10 +4,22 @@ import numpy as np
 import pytest
 
 import solvers
-from closure import (Chain, ContactSet, chain_force_closure, equilibrium, force_closure, shapes,
-                     synthesize)
-from closure.export import (chain_closure_program, chain_synthesis_program,
-                            equilibrium_program_for, force_closure_program, synthesis_program)
+from closure import (
+    Chain,
+    ContactSet,
+    chain_force_closure,
+    equilibrium,
+    force_closure,
+    shapes,
+    synthesize,
+)
+from closure.export import (
+    chain_closure_program,
+    chain_synthesis_program,
+    equilibrium_program_for,
+    force_closure_program,
+    synthesis_program,
+)
 
 
 def rectangle_chain(n, w=2.0, h=1.0):

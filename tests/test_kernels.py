@@ -23,8 +23,13 @@ from closure.grasp_arrays import GraspArrays
 from closure.programs import margin_values
 from closure.wrenches import basis_wrenches, reference
 
-from closure_checks import (assert_closed_certificate, assert_unresisted_certificate,
-                            make_grasp, random_grasp, wrench_of)
+from closure_checks import (
+    assert_closed_certificate,
+    assert_unresisted_certificate,
+    make_grasp,
+    random_grasp,
+    wrench_of,
+)
 
 compiled = pytest.mark.skipif(not kernels.enabled(), reason="numba not installed or CLOSURE_JIT=0")
 

@@ -12,14 +12,19 @@ import pickle
 
 import numpy as np
 import pytest
-from scipy.spatial import ConvexHull
 
 from closure import ContactSet, examples
 from closure import metrics as M
 
 from closure_checks import random_rotation
-from metric_checks import (closed_sphere_grasps, cross_polytope, hand_edge_wrenches, hand_q,
-                           hand_reference, sphere_grasp)
+from metric_checks import (
+    closed_sphere_grasps,
+    cross_polytope,
+    hand_edge_wrenches,
+    hand_q,
+    hand_reference,
+    sphere_grasp,
+)
 
 # --------------------------------------------------------------------------- helpers
 

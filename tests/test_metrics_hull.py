@@ -12,13 +12,17 @@ import math
 import numpy as np
 import pytest
 from scipy.optimize import minimize
-from scipy.spatial import ConvexHull
 
 from closure import ContactSet, examples
 from closure import metrics as M
 
-from metric_checks import (closed_sphere_grasps, hand_edge_wrenches, hand_q, hand_reference,
-                           sphere_grasp)
+from metric_checks import (
+    closed_sphere_grasps,
+    hand_edge_wrenches,
+    hand_q,
+    hand_reference,
+    sphere_grasp,
+)
 
 # --------------------------------------------------------------------------- helpers
 

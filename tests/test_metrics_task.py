@@ -11,14 +11,17 @@ import math
 
 import numpy as np
 import pytest
-from scipy.spatial import ConvexHull
 
-from closure import programs, solving
-from closure import ContactSet, examples
+from closure import ContactSet, examples, programs, solving
 from closure import metrics as M
 
-from metric_checks import (closed_sphere_grasps, cross_polytope, hand_edge_wrenches, hand_q,
-                           hand_reference)
+from metric_checks import (
+    closed_sphere_grasps,
+    cross_polytope,
+    hand_edge_wrenches,
+    hand_q,
+    hand_reference,
+)
 
 
 # ============================================================== task resistance
@@ -137,7 +140,6 @@ def test_task_resistance_retries_answers_that_fail_the_check(monkeypatch):
     # first settings that stop Clarabel after one iteration: every answer fails the numpy
     # check and is re-solved with Clarabel's defaults, to the same value (iterative
     # refinement changes these values by ~1e-11), with a dual bound again
-    from closure.metrics import task
 
     cs = closed_sphere_grasps(1)[0]
     T = cross_polytope(6, 3, M.epsilon(cs).scale)

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-pytest.importorskip("matplotlib", reason="matplotlib (optional, closure-toolkit[plot]) is not installed")
+pytest.importorskip("matplotlib",
+                    reason="matplotlib (optional, closure-toolkit[plot]) is not installed")
 
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.path import Path  # noqa: E402
@@ -65,14 +66,16 @@ def test_other_planar_shapes_and_shortcut(tmp_path):
     cloud = shapes.point_cloud(pts, pts)
     plot.plot_planar(cloud, candidates=cloud.sample_boundary())
     path = tmp_path / "fingers.png"
-    fig = plot.plot_contacts(ContactSet([[-1, 0], [1, 0]], [[1, 0], [-1, 0]], friction=0.5), path=path)
+    grasp = ContactSet([[-1, 0], [1, 0]], [[1, 0], [-1, 0]], friction=0.5)
+    fig = plot.plot_contacts(grasp, path=path)
     assert path.read_bytes()[:8] == PNG_SIGNATURE
 
 
 def test_draws_into_given_axes():
     fig = Figure()
     ax = fig.add_subplot()
-    out = plot.plot_planar(shapes.disc(1.0), candidates=shapes.disc(1.0).sample_boundary(n=20), ax=ax)
+    disc = shapes.disc(1.0)
+    out = plot.plot_planar(disc, candidates=disc.sample_boundary(n=20), ax=ax)
     assert out is fig and len(ax.lines) >= 1
 
 

@@ -18,13 +18,18 @@ from scipy.spatial import QhullError
 
 import solvers
 from closure import ContactSet, force_closure, shapes
-from closure.synthesis import (Existence, Synthesis, exists_closure, prune_redundant,
-                               synthesize)
+from closure.synthesis import Existence, Synthesis, exists_closure, prune_redundant, synthesize
 
 from closure_checks import assert_closed_certificate, assert_unresisted_certificate
-from synthesis_checks import (CANDS, has_parallel_edges, convex_polygon_vertices,
-                              random_convex_polygon, random_polytope_candidates, irredundant,
-                              assert_valid_grasp)
+from synthesis_checks import (
+    CANDS,
+    assert_valid_grasp,
+    convex_polygon_vertices,
+    has_parallel_edges,
+    irredundant,
+    random_convex_polygon,
+    random_polytope_candidates,
+)
 
 PROPS = settings(max_examples=25, deadline=None, derandomize=True,
                  suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])

@@ -10,7 +10,6 @@ from closure.synthesis import exists_closure, synthesize
 
 from synthesis_checks import assert_valid_grasp, has_parallel_edges
 
-
 #: the L-shaped workpiece (CCW): edges 0 bottom y=0, 1 x=2 (y∈[0,1]), 2 y=1 (x∈[1,2]),
 #: 3 x=1 (y∈[1,2]), 4 y=2 (x∈[0,1]), 5 x=0
 L_SHAPE = [[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]]

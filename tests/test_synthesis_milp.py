@@ -12,7 +12,6 @@ from closure.synthesis import synthesize
 from closure_checks import cube_seven_closing, generator_wrenches
 from synthesis_checks import CANDS, assert_valid_grasp, brute_force_minimum, random_convex_polygon
 
-
 #: the L-shaped workpiece (CCW): edges 0 bottom y=0, 1 x=2 (y∈[0,1]), 2 y=1 (x∈[1,2]),
 #: 3 x=1 (y∈[1,2]), 4 y=2 (x∈[0,1]), 5 x=0
 

@@ -6,7 +6,7 @@ import pytest
 from closure import ContactSet, WrenchMatrix, examples, wrench_matrix
 from closure.wrenches import reference
 
-from closure_checks import (cross2, generator_wrenches, random_grasp, sort_columns, wrench_of)
+from closure_checks import cross2, generator_wrenches, random_grasp, sort_columns, wrench_of
 
 
 def spatial(model, k=3, friction=0.5, torsion=0.1, seed=0):

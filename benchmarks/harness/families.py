@@ -31,16 +31,20 @@ metric_task_polar           LP         its dual, as task_resistance poses it: ma
 from __future__ import annotations
 
 import zlib
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Callable
 
 import numpy as np
 from scipy.spatial import ConvexHull
 
 from closure import Chain, ContactSet, shapes
-from closure.export import (chain_closure_program, equilibrium_program_for,
-                            force_closure_program, synthesis_program)
+from closure.export import (
+    chain_closure_program,
+    equilibrium_program_for,
+    force_closure_program,
+    synthesis_program,
+)
 from solvers import ConicProgram
 
 QUESTIONS = ("closure", "equilibrium", "milp", "value")
@@ -201,9 +205,10 @@ def _chain_closure(size, seed, family):
 
 def _task_gauge(size, seed, family):
     """min Σ normal forces s.t. W x = v, x ∈ K (8 edges): 1/t of `task_resistance`."""
-    from closure.programs import gauge_program
     from closure.cones import cone_basis
-    from closure.wrenches import basis_wrenches, reference as torque_reference
+    from closure.programs import gauge_program
+    from closure.wrenches import basis_wrenches
+    from closure.wrenches import reference as torque_reference
 
     rng = _rng(family, size, seed)
     contacts = _sphere_grasp(rng, size, 0.5)
@@ -224,9 +229,10 @@ def _task_polar(size, seed, family):
     unbounded, which the validation has no certificate check for (rays).
     """
     from closure import force_closure
-    from closure.programs import polar_program
     from closure.cones import cone_basis
-    from closure.wrenches import basis_wrenches, reference as torque_reference
+    from closure.programs import polar_program
+    from closure.wrenches import basis_wrenches
+    from closure.wrenches import reference as torque_reference
 
     rng = _rng(family, size, seed)
     contacts = _sphere_grasp(rng, size, 0.5)

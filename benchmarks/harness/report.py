@@ -16,13 +16,13 @@ diff line by line; only the header says when and where.
 
 from __future__ import annotations
 
+import json
 import math
 import os
-import json
 import platform
 import re
 from collections import defaultdict
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from importlib import metadata
 
 import numpy as np
@@ -347,7 +347,7 @@ def write_report(path, out=None):
     log = os.path.splitext(os.fspath(path))[0] + ".runs.json"
     runs = json.load(open(log)) if os.path.exists(log) else []
     backends = sorted({r["backend"] for r in rows})
-    now = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
     parts = [
         "# Solver comparison over the closure programs", "",
         f"- Date: {now}",

@@ -9,7 +9,7 @@ import os
 import sys
 import time
 from dataclasses import replace
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 
 import solvers
 
@@ -221,7 +221,7 @@ def _log_run(path, started, written):
         with open(log) as fh:
             runs = json.load(fh)
     runs.append(dict(command="python -m benchmarks " + " ".join(sys.argv[1:]),
-                     started=datetime.fromtimestamp(started, timezone.utc).isoformat(
+                     started=datetime.fromtimestamp(started, UTC).isoformat(
                          timespec="seconds"),
                      seconds=round(time.time() - started, 1), rows=written))
     with open(log, "w") as fh:

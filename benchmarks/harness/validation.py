@@ -12,7 +12,8 @@ or, when the reference program is infeasible, y is a Farkas certificate
 its decision equals the reference decision (for closure: margin s* > τ
 and rank W = d_w, `wrench_rank_full`); its status does not contradict
 the reference (optimal for an infeasible program or the reverse: a user
-reading the status would be misled); and it ran within the time limit. MILPs have no duals: the optimal value must equal the reference's.
+reading the status would be misled); and it ran within the time limit. MILPs have no duals:
+the optimal value must equal the reference's.
 Whatever status the backend claims is recorded beside, never trusted.
 """
 

@@ -34,7 +34,8 @@ def solve_task(task):
     ``task``: program, backend, options, sibling (a program of the same
     structure, or None; re-solved only when the cold solve claimed an
     answer). A backend's first task in this process is solved once untimed
-    first when it is small (imports and first-call set-up are not its cost). Returns plain data: status, x, y, objective, runtime
+    first when it is small (imports and first-call set-up are not its cost). Returns plain data:
+    status, x, y, objective, runtime
     (wall seconds of `solvers.solve`), build_time, solve_time, iterations;
     and resolve_status, resolve_x, resolve_y, resolve_time when re-solved.
     """
@@ -105,7 +106,10 @@ class Worker:
         self._conn = parent
 
     def run(self, task, time_limit):
-        """The answer to `task`, or a failure record after 1.5 × time_limit seconds (≥ GRACE more)."""
+        """The answer to `task`, or a failure record after 1.5 × time_limit seconds.
+
+        (At least GRACE seconds more than the time limit.)
+        """
         if self._proc is None or not self._proc.is_alive():
             self._start()
         wall = time_limit + max(GRACE, 0.5 * time_limit)

@@ -47,7 +47,7 @@ Start method of `process_pool`
     start-up is not. fork is the fastest to start, but it copies the parent
     with its threads (HiGHS's pool, which solvers/highs_.py resets in
     children; tqdm's monitor; a Dask client's event loop) and whatever locks
-    they hold (Python 3.12 warns, 3.14 no longer defaults to it); spawn pays
+    they hold (Python 3.12 warns about it, and 3.14 does not default to it); spawn pays
     a full start for every pool (each worker imports numpy, scipy, the
     solvers and numba, and loads the compiled kernel of `closure.kernels`
     from numba's disk cache); forkserver pays that once per process, its
@@ -71,16 +71,34 @@ import inspect
 import math
 import operator
 import sys
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
+from typing import TYPE_CHECKING
 
-from .workers import (DEFAULT_START_METHOD, PROGRESS_THRESHOLD, column_order, default_evaluator,
-                      describe_error, evaluate_one, progress_bar, collect_rows, run_chunks,
-                      default_chunksize, process_pool, worker_count)
+from .workers import (
+    DEFAULT_START_METHOD,
+    PROGRESS_THRESHOLD,
+    collect_rows,
+    column_order,
+    default_chunksize,
+    default_evaluator,
+    describe_error,
+    evaluate_one,
+    process_pool,
+    progress_bar,
+    run_chunks,
+    worker_count,
+)
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from ..contacts import ContactSet
 
 __all__ = ["evaluate_many", "to_arrays", "process_pool", "default_chunksize", "worker_count",
            "DEFAULT_START_METHOD"]
 
-def to_arrays(rows):
+
+def to_arrays(rows: Iterable[Mapping[str, object]]) -> dict[str, np.ndarray]:
     """The rows of `evaluate_many` as a dict of numpy arrays, one per column.
 
     "index": int64; each metric: float64 (NaN where a row has none);
@@ -107,9 +125,11 @@ def to_arrays(rows):
     return out
 
 
-# ------------------------------------------------------------------ evaluate_many
-def evaluate_many(grasps, metrics=None, executor=None, chunksize=None, progress=None,
-                  evaluate=None, **kwargs):
+def evaluate_many(grasps: Iterable[ContactSet], metrics: str | Iterable[str] | None = None,
+                  executor: cf.Executor | int | None = None, chunksize: int | None = None,
+                  progress: bool | None = None,
+                  evaluate: Callable[..., Mapping[str, float]] | None = None,
+                  **kwargs: object) -> list[dict[str, object]]:
     """Evaluate metrics of many grasps, serially or on an executor; one row per grasp.
 
     Parameters
@@ -192,7 +212,6 @@ def evaluate_many(grasps, metrics=None, executor=None, chunksize=None, progress=
     return collect_rows(results, expected)
 
 
-# ------------------------------------------------------------------ argument checks
 def _check_grasps(grasps):
     from ..contacts import ContactSet
 
@@ -284,6 +303,3 @@ def _stderr_is_tty():
         return sys.stderr is not None and sys.stderr.isatty()
     except (AttributeError, ValueError):
         return False
-
-
-# ------------------------------------------------------------------ the workers

@@ -7,10 +7,16 @@ import math
 import os
 import sys
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
+from ..errors import ClosureError
+
+if TYPE_CHECKING:
+    from ..contacts import ContactSet
 
 
-#: The start method of `process_pool` (see the module docstring for why).
+#: The start method of `process_pool` (the `closure.batch` docstring says why).
 DEFAULT_START_METHOD = "forkserver"
 #: Grasps above which ``progress=None`` shows a bar (on a terminal).
 PROGRESS_THRESHOLD = 1000
@@ -24,16 +30,17 @@ IN_FLIGHT_PER_WORKER = 4
 _PRELOAD = ["closure", "closure.metrics", "closure.batch.warm_kernels"]
 
 
-# ------------------------------------------------------------------ public helpers
 
 
-def process_pool(max_workers=None, start_method=None):
+def process_pool(max_workers: int | None = None,
+                 start_method: str | None = None) -> cf.ProcessPoolExecutor:
     """A ``ProcessPoolExecutor`` with the start method chosen for batch evaluation.
 
     start_method: None (`DEFAULT_START_METHOD`, "forkserver", falling back to
     "spawn" where the platform has no forkserver), "forkserver", "spawn" or
     "fork". With forkserver the server preloads closure, closure.metrics and
     the compiled kernel of `closure.kernels`, so each worker starts with them.
+    ``max_workers`` None: the executor's default (the number of CPUs).
     """
     import multiprocessing as mp
 
@@ -51,9 +58,12 @@ def process_pool(max_workers=None, start_method=None):
     return cf.ProcessPoolExecutor(max_workers=max_workers, mp_context=ctx)
 
 
-def preload_modules():
-    """closure, closure.metrics and the installed direct solver backends (their imports
-    are most of a worker's start-up)."""
+def preload_modules() -> list[str]:
+    """The modules the forkserver imports once: closure, closure.metrics, the kernel, backends.
+
+    The installed direct solver backends' modules are included: their imports
+    are most of a worker's start-up.
+    """
     import importlib.util
 
     import solvers
@@ -62,7 +72,7 @@ def preload_modules():
     return mods + list(solvers.backend_modules())
 
 
-def worker_count(executor):
+def worker_count(executor: cf.Executor | None) -> int:
     """How many tasks `executor` runs at once (1 for None; os.cpu_count() when unknown)."""
     if executor is None:
         return 1
@@ -80,23 +90,30 @@ def worker_count(executor):
     return os.cpu_count() or 1
 
 
-def default_chunksize(n, workers):
-    """ceil(n / (CHUNKS_PER_WORKER · workers)), clipped to [1, MAX_CHUNK]."""
+def default_chunksize(n: int, workers: int) -> int:
+    """ceil(n / (CHUNKS_PER_WORKER · workers)), clipped to [1, MAX_CHUNK].
+
+    Several chunks per worker balance the load; MAX_CHUNK grasps already
+    amortise the cost of one task (see the `closure.batch` docstring).
+    """
     return max(1, min(MAX_CHUNK, math.ceil(n / (CHUNKS_PER_WORKER * max(1, workers)))))
 
 
-def default_evaluator():
+def default_evaluator() -> Callable[..., Mapping[str, float]]:
+    """`closure.metrics.evaluate`, imported on first use (not with `closure.batch`)."""
     from ..metrics import evaluate
 
     return evaluate
 
 
-def describe_error(exc):
+def describe_error(exc: BaseException) -> str:
+    """``"Type: message"`` (or ``"Type"`` alone) of an exception, as a row's ``"error"``."""
     message = str(exc)
     return f"{type(exc).__name__}: {message}" if message else type(exc).__name__
 
 
-def evaluate_one(grasp, evaluate, call):
+def evaluate_one(grasp: ContactSet, evaluate: Callable[..., Mapping[str, float]] | None,
+                 call: dict[str, Any]) -> tuple[dict[str, Any] | None, str | None]:
     """(values, None) or (None, "Type: message") for one grasp; never raises an Exception."""
     try:
         fn = default_evaluator() if evaluate is None else evaluate
@@ -109,8 +126,9 @@ def evaluate_one(grasp, evaluate, call):
         return None, describe_error(exc)
 
 
-def evaluate_chunk(chunk, evaluate, call):
-    """Worker task: a chunk (a list of grasps, or `pack_chunk`'s arrays) → list of (values, error)."""
+def evaluate_chunk(chunk: list | tuple, evaluate: Callable[..., Mapping[str, float]] | None,
+                   call: dict[str, Any]) -> list[tuple[dict[str, Any] | None, str | None]]:
+    """Worker task: a chunk (grasps, or `pack_chunk`'s arrays) → list of (values, error)."""
     if isinstance(chunk, tuple) and chunk and chunk[0] == _PACKED:
         chunk = unpack_chunk(chunk)
     return [evaluate_one(g, evaluate, call) for g in chunk]
@@ -119,8 +137,12 @@ def evaluate_chunk(chunk, evaluate, call):
 _PACKED = "closure.batch:packed-contacts:v1"
 
 
-def pack_chunk(grasps):
-    """A chunk of plain ContactSets of one dimension as concatenated arrays (else the list)."""
+def pack_chunk(grasps: list) -> list | tuple:
+    """A chunk of plain ContactSets of one dimension as concatenated arrays (else the list).
+
+    The arrays pickle smaller and faster than the ContactSet objects;
+    `unpack_chunk` rebuilds the sets in the worker.
+    """
     from ..contacts import ContactSet
 
     if not grasps or any(type(g) is not ContactSet for g in grasps):
@@ -142,7 +164,8 @@ def pack_chunk(grasps):
     return (_PACKED, counts, *cat, centers, has_center, scales)
 
 
-def unpack_chunk(packed):
+def unpack_chunk(packed: tuple) -> list[ContactSet]:
+    """The ContactSets of a `pack_chunk` tuple, read-only, with their center and scale."""
     import numpy as np
 
     from ..contacts import ContactSet
@@ -163,8 +186,17 @@ def unpack_chunk(packed):
     return out
 
 
-# ------------------------------------------------------------------ dispatch
-def run_chunks(executor, grasps, chunksize, evaluate, call, workers, bar):
+def run_chunks(executor: cf.Executor, grasps: Sequence[ContactSet], chunksize: int,
+               evaluate: Callable[..., Mapping[str, float]] | None, call: dict[str, Any],
+               workers: int, bar: Any) -> list[tuple[dict[str, Any] | None, str | None]]:
+    """(values, error) of every grasp, in input order, evaluated chunk by chunk on `executor`.
+
+    At most IN_FLIGHT_PER_WORKER · workers chunks are pending at once. A
+    chunk that fails as a whole while the executor still works is retried one
+    grasp per task, so that only the guilty grasp fails; when the executor is
+    broken every grasp not yet done gets its error. ``bar`` (or None) is
+    advanced as chunks finish.
+    """
     n = len(grasps)
     results = [None] * n
     starts = list(range(0, n, chunksize))
@@ -193,7 +225,7 @@ def run_chunks(executor, grasps, chunksize, evaluate, call, workers, bar):
             try:
                 out = future.result()
                 if not isinstance(out, list) or len(out) != stop - start:
-                    raise RuntimeError(f"worker returned {type(out).__name__} for a chunk of "
+                    raise ClosureError(f"worker returned {type(out).__name__} for a chunk of "
                                        f"{stop - start} grasps")
             except Exception as exc:  # noqa: BLE001 - the whole chunk failed
                 if stop - start > 1 and not isinstance(exc, cf.BrokenExecutor):
@@ -225,8 +257,13 @@ def run_chunks(executor, grasps, chunksize, evaluate, call, workers, bar):
     return results
 
 
-# ------------------------------------------------------------------ rows
-def collect_rows(results, expected):
+def collect_rows(results: Sequence[tuple[dict[str, Any] | None, str | None]],
+                 expected: Sequence[str] | None) -> list[dict[str, Any]]:
+    """The rows of `evaluate_many` from (values, error) pairs: every row with the same keys.
+
+    The metric names are those of the values in order of first appearance
+    (``expected`` when no grasp succeeded); a row without a metric has NaN.
+    """
     names = {}
     for values, _ in results:
         if values is not None:
@@ -252,7 +289,8 @@ def collect_rows(results, expected):
     return rows
 
 
-def column_order(rows):
+def column_order(rows: Sequence[Mapping[str, Any]]) -> list[str]:
+    """The columns of `to_arrays`: "index", the keys in order of first appearance, "error"."""
     keys = {"index": None}
     for r in rows:
         for k in r:
@@ -262,8 +300,11 @@ def column_order(rows):
     return list(keys)
 
 
-# ------------------------------------------------------------------ progress
-def progress_bar(total):
+def progress_bar(total: int) -> Any:
+    """A tqdm bar of ``total`` grasps on stderr, or a plain counter line without tqdm.
+
+    Either has ``update(k)`` and ``close()``.
+    """
     try:
         from tqdm.auto import tqdm
     except ImportError:
@@ -275,17 +316,17 @@ def progress_bar(total):
 class _CounterLine:
     """The progress bar when tqdm is not installed: "evaluate_many: i/n grasps" on stderr."""
 
-    def __init__(self, total):
+    def __init__(self, total: int) -> None:
         self.total, self.n, self._last = total, 0, 0.0
         self._write()
 
-    def update(self, k):
+    def update(self, k: int) -> None:
         self.n += k
         now = time.monotonic()
         if now - self._last > 0.5 or self.n >= self.total:
             self._write()
 
-    def _write(self):
+    def _write(self) -> None:
         self._last = time.monotonic()
         try:
             sys.stderr.write(f"\revaluate_many: {self.n}/{self.total} grasps")
@@ -293,7 +334,7 @@ class _CounterLine:
         except (AttributeError, ValueError, OSError):
             pass
 
-    def close(self):
+    def close(self) -> None:
         try:
             sys.stderr.write("\n")
             sys.stderr.flush()

@@ -56,16 +56,46 @@ References
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
+
+from numpy.typing import ArrayLike
+
 from ..errors import MetricError
 from ..tolerances import FLAT_TOL, ZERO_TOL
-from .base import DEFAULT_METRICS, MAX_MINKOWSKI_POINTS, METRICS, EpsilonBounds, MetricContext, Score
-from .grasp_map import (isotropy_of, margin_of, min_singular_value_of, isotropy, margin,
-                        min_singular_value)
-from .hull import epsilon_of, volume_of, convex_hull, epsilon, epsilon_bounds, minkowski_points, volume
-from .task import min_force_for_of, task_resistance_of, min_force_for, task_resistance
+from .base import (
+    DEFAULT_METRICS,
+    MAX_MINKOWSKI_POINTS,
+    METRICS,
+    EpsilonBounds,
+    MetricContext,
+    Score,
+)
+from .grasp_map import (
+    isotropy,
+    isotropy_of,
+    margin,
+    margin_of,
+    min_singular_value,
+    min_singular_value_of,
+)
+from .hull import (
+    convex_hull,
+    epsilon,
+    epsilon_bounds,
+    epsilon_of,
+    minkowski_points,
+    volume,
+    volume_of,
+)
+from .task import min_force_for, min_force_for_of, task_resistance, task_resistance_of
+
+if TYPE_CHECKING:
+    from ..contacts import ContactSet
 
 
-def metric_names(metrics, task_vertices=None, wrench=None) -> list[str]:
+def metric_names(metrics: str | Iterable[str] | None, task_vertices: ArrayLike | None = None,
+                 wrench: ArrayLike | None = None) -> list[str]:
     """The metric names `evaluate` computes for these arguments, checked.
 
     None gives `DEFAULT_METRICS`, plus "task_resistance" when task_vertices
@@ -108,14 +138,17 @@ _DISPATCH = {
 }
 
 
-def evaluate(contacts, metrics=None, cone=8, center=None, scale=None, task_vertices=None,
-             wrench=None, solver=None) -> dict:
+def evaluate(contacts: ContactSet, metrics: str | Iterable[str] | None = None,
+             cone: str | int = 8, center: ArrayLike | None = None, scale: float | None = None,
+             task_vertices: ArrayLike | None = None, wrench: ArrayLike | None = None,
+             solver: str | None = None) -> dict[str, float]:
     """Several metrics of one grasp, as ``{name: float}`` in the order asked.
 
     A pure function of its (picklable) arguments, for `closure.batch` and
     process pools. The metrics share one cone, one reference (c, ρ), one
     hull and one `force_closure` test, so the values equal those of the
-    individual functions called with the same arguments.
+    individual functions called with the same arguments (docs/conventions.md,
+    "Quality metrics").
 
     Parameters
     ----------
@@ -136,6 +169,11 @@ def evaluate(contacts, metrics=None, cone=8, center=None, scale=None, task_verti
     solver : str, optional
         Backend for the LP/SOCP metrics.
 
+    Returns
+    -------
+    dict of str to float
+        Each metric's `Score.value`, keyed by its name.
+
     Raises
     ------
     ValueError
@@ -147,7 +185,8 @@ def evaluate(contacts, metrics=None, cone=8, center=None, scale=None, task_verti
     return {name: float(_DISPATCH[name](g, task_vertices, wrench).value) for name in names}
 
 
-__all__ = ["metric_names", "Score", "EpsilonBounds", "MetricError", "MetricContext", "METRICS", "DEFAULT_METRICS",
-           "ZERO_TOL", "FLAT_TOL", "MAX_MINKOWSKI_POINTS", "epsilon", "epsilon_bounds", "volume",
+__all__ = ["metric_names", "Score", "EpsilonBounds", "MetricError", "MetricContext", "METRICS",
+           "DEFAULT_METRICS", "ZERO_TOL", "FLAT_TOL", "MAX_MINKOWSKI_POINTS", "epsilon",
+           "epsilon_bounds", "volume",
            "min_singular_value", "isotropy", "margin", "task_resistance", "min_force_for",
            "evaluate", "convex_hull", "minkowski_points"]

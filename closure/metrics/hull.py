@@ -1,19 +1,21 @@
 """Metrics of the grasp wrench space hull.
 
-Ferrari–Canny Q1 and Q∞, the hull volume, and certified bounds for exact cones.
+Ferrari–Canny Q1 and Q∞, the hull volume, and certified bounds for exact cones
+(docs/conventions.md, "Quality metrics").
 """
 
 from __future__ import annotations
 
 import math
-
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.spatial import ConvexHull, QhullError
 
 from ..cones import check_cone
-from ..contacts import FRICTIONLESS, SOFT, cross3
+from ..contacts import FRICTIONLESS, SOFT, ContactSet, cross3
 from ..errors import MetricError
 from ..tolerances import FLAT_TOL, ZERO_TOL
 from .base import MAX_MINKOWSKI_POINTS, EpsilonBounds, MetricContext, Score
@@ -22,6 +24,9 @@ from .base import MAX_MINKOWSKI_POINTS, EpsilonBounds, MetricContext, Score
 @dataclass(frozen=True)
 class HullValue:
     """The hull of a grasp wrench space, as the hull metrics read it.
+
+    `MetricContext.hull` caches one per norm, shared by epsilon, volume and
+    task_resistance(method="hull").
 
     Attributes
     ----------
@@ -50,15 +55,15 @@ class HullValue:
 _SMALL_HULL = 1000  # up to this many points, try qhull without merging first (validated)
 
 
-def convex_hull(points):
+def convex_hull(points: np.ndarray) -> tuple[ConvexHull | None, str, str | None]:
     """A validated `scipy.spatial.ConvexHull` of (n, d) points, or (None, reason) when flat.
 
     Returns ``(hull, reason, options)``. Flat means fewer than d + 1 points
     or a relative thickness σ_min/σ_max of the centred points at most
     `FLAT_TOL` (the hull lies in a slab of half-width σ_min). Otherwise qhull
-    is tried with, in order: "Q0" (no merging: about 3x faster in 6D; only
-    for up to 1000 points, and accepted only when every point lies inside
-    every facet up to 1e-9 and every facet has its neighbours), qhull's
+    is tried with, in order: "Q0" (no merging, the cheapest; only for up to
+    1000 points, and accepted only when every point lies inside every facet
+    up to 1e-9 and every facet has its neighbours), qhull's
     default merging, and "QJ" (joggled input). Every `QhullError` is caught;
     `MetricError` is raised only if all three fail on a full-dimensional set.
     """
@@ -111,8 +116,12 @@ def _per_contact_points(W, owner, k):
     return [np.vstack([np.zeros((1, d)), g]) for g in groups]
 
 
-def minkowski_points(groups, max_points):
-    """All sums v_1 + … + v_k, v_i a row of groups[i] (vertices of a Minkowski sum ⊂ these)."""
+def minkowski_points(groups: Sequence[np.ndarray], max_points: int) -> np.ndarray:
+    """All sums v_1 + … + v_k, v_i a row of groups[i] (vertices of a Minkowski sum ⊂ these).
+
+    The ∏_i len(groups[i]) points whose hull is the Q∞ wrench space; a
+    ValueError when they are more than ``max_points``.
+    """
     total = math.prod(len(g) for g in groups)
     if total > max_points:
         raise ValueError(
@@ -126,8 +135,13 @@ def minkowski_points(groups, max_points):
     return S
 
 
-def wrench_space_hull(grasp, m, norm, max_points):
-    """Q and volume of conv({0} ∪ edge wrenches) (l1) or of Σ_i conv({0} ∪ edges of i) (linf)."""
+def wrench_space_hull(grasp: MetricContext, m: int, norm: str,
+                      max_points: int | None) -> HullValue:
+    """Q and volume of conv({0} ∪ edge wrenches) (l1) or of Σ_i conv({0} ∪ edges of i) (linf).
+
+    Q = min_f (−b_f) over the facets a_f·x + b_f ≤ 0 (‖a_f‖ = 1); 0 when it is
+    at most `ZERO_TOL` (the origin on the boundary) or the hull is flat.
+    """
     basis, W = grasp.basis(m)
     d = W.shape[0]
     if norm == "l1":
@@ -159,8 +173,9 @@ def _hull_details(h):
                 facets=0 if h.equations is None else int(h.equations.shape[0]))
 
 
-# ====================================================================== epsilon, volume
-def epsilon(contacts, norm="l1", cone=8, center=None, scale=None, max_points=None) -> Score:
+def epsilon(contacts: ContactSet, norm: str = "l1", cone: str | int = 8,
+            center: ArrayLike | None = None, scale: float | None = None,
+            max_points: int | None = None) -> Score:
     """Ferrari–Canny epsilon: the largest origin-centred ball in the grasp wrench space.
 
     With the cone edges e_ij of contact i (normal component 1) and their
@@ -172,7 +187,8 @@ def epsilon(contacts, norm="l1", cone=8, center=None, scale=None, max_points=Non
       each normal force ≤ 1.
 
     From qhull's facets a_f·x + b_f ≤ 0 (‖a_f‖ = 1) of the GWS,
-    Q = min_f (−b_f) when the origin is strictly inside, else 0 [1].
+    Q = min_f (−b_f) when the origin is strictly inside, else 0 (Ferrari and
+    Canny; docs/conventions.md, "Quality metrics").
 
     Parameters
     ----------
@@ -197,37 +213,40 @@ def epsilon(contacts, norm="l1", cone=8, center=None, scale=None, max_points=Non
     Notes
     -----
     Q∞ hulls the ∏_i (n_i + 1) sums of one point {0} ∪ edges per contact: 9⁴ =
-    6561 points for 4 hard contacts with 8 edges in 3D, several seconds in
-    qhull; a ValueError says so beyond `max_points`.
+    6561 points for 4 hard contacts with 8 edges in 3D; a ValueError says so
+    beyond `max_points`.
     """
     norm = _check_norm(norm)
     g = MetricContext(contacts, cone, center, scale)
     return epsilon_of(g, norm, max_points)
 
 
-def epsilon_of(g, norm, max_points=None):
+def epsilon_of(g: MetricContext, norm: str, max_points: int | None = None) -> Score:
+    """`epsilon` of a `MetricContext` (its hull shared with volume)."""
     h = g.hull(norm, max_points)
     name = "epsilon" if norm == "l1" else "epsilon_linf"
     return g.score(h.q, name, norm=norm, **_hull_details(h))
 
 
-def volume(contacts, cone=8, center=None, scale=None) -> Score:
+def volume(contacts: ContactSet, cone: str | int = 8, center: ArrayLike | None = None,
+           scale: float | None = None) -> Score:
     """Volume of the Q1 grasp wrench space conv({0} ∪ {w_ij}).
 
     The hull of `epsilon` with norm="l1", in the scaled coordinates
     (f, τ/ρ): the volume scales as ρ^−(d_w − d) (ρ⁻¹ in the plane, ρ⁻³ in
     space). 0.0 when the grasp is not closed or the hull is flat.
+    docs/conventions.md, "Quality metrics".
     """
     g = MetricContext(contacts, cone, center, scale)
     return volume_of(g)
 
 
-def volume_of(g):
+def volume_of(g: MetricContext) -> Score:
+    """`volume` of a `MetricContext` (its hull shared with epsilon)."""
     h = g.hull("l1", who="volume")
     return g.score(h.volume, "volume", **_hull_details(h))
 
 
-# ====================================================================== epsilon bounds
 def _support_exact(contacts, U, c, rho, norm):
     """Support function h(u) = max over the exact-cone GWS of u·w, for rows u of U.
 
@@ -249,8 +268,9 @@ def _support_exact(contacts, U, c, rho, norm):
     return h.max(axis=1) if norm == "l1" else h.sum(axis=1)
 
 
-def epsilon_bounds(contacts, m, norm="l1", center=None, scale=None,
-                   max_points=None) -> EpsilonBounds:
+def epsilon_bounds(contacts: ContactSet, m: int, norm: str = "l1",
+                   center: ArrayLike | None = None, scale: float | None = None,
+                   max_points: int | None = None) -> EpsilonBounds:
     """A certified interval [lo, hi] around the epsilon metric of exact friction cones.
 
     lo is epsilon with the inscribed m-edge cones n + μ(cos θ_j u + sin θ_j v),
@@ -275,6 +295,8 @@ def epsilon_bounds(contacts, m, norm="l1", center=None, scale=None,
         inscribed cone here: soft contacts are a ValueError).
     m : int ≥ 3
     norm : "l1" or "linf"
+    center, scale, max_points
+        As for `epsilon`.
 
     Returns
     -------
@@ -309,6 +331,3 @@ def epsilon_bounds(contacts, m, norm="l1", center=None, scale=None,
     return EpsilonBounds(lo_h.q, hi, m, norm, g.center, g.scale,
                          dict(base, hi_circumscribed=hi_circ, hi_support=hi_support,
                               hi_qhull=hi_h.options))
-
-
-# ====================================================================== grasp map

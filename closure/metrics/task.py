@@ -1,16 +1,20 @@
-"""Task-wrench metrics: task resistance and the least force for a load."""
+"""Task-wrench metrics: task resistance and the least force for a load.
+
+docs/conventions.md, "Quality metrics".
+"""
 
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 import solvers
 
 from ..analysis import equilibrium
 from ..certificates import check_unresisted
+from ..contacts import ContactSet
 from ..errors import CertificateError, MetricError
-from ..programs import (gauge_program, polar_program, polar_structure, polar_values,
-                        polar_weights)
+from ..programs import gauge_program, polar_program, polar_structure, polar_values, polar_weights
 from ..rank import singular_values
 from ..solving import POLAR_POOL, backend_order, take
 from ..tolerances import CERT_TOL, RESIDUAL_TOL, SLACK_TOL, ZERO_TOL
@@ -142,8 +146,9 @@ def _origin_inside(T):
     return h is not None and bool((h.equations[:, -1] < -ZERO_TOL).all())
 
 
-def task_resistance(contacts, task_vertices, cone="exact", center=None, scale=None,
-                    solver=None, method="lp") -> Score:
+def task_resistance(contacts: ContactSet, task_vertices: ArrayLike, cone: str | int = "exact",
+                    center: ArrayLike | None = None, scale: float | None = None,
+                    solver: str | None = None, method: str = "lp") -> Score:
     """The largest t with t·T inside the Q1 grasp wrench space, T = conv(task_vertices).
 
     GWS = {W x : x ∈ K, Σ normal forces ≤ 1} is convex and contains 0, so
@@ -182,8 +187,9 @@ def task_resistance(contacts, task_vertices, cone="exact", center=None, scale=No
 
     (One program for all vertices instead, max t subject to
     W x_j = t v_j, Σ_normal x_j ≤ 1, x_j ∈ K for every j, has the same
-    value min_j t_j but is slower to solve than the 12 small programs of
-    the cross-polytope: see benchmarks/metrics_speed.py.)
+    value min_j t_j, but it is one large program where the per-vertex ones
+    are small and share one prepared solver; benchmarks/README.md,
+    metrics_speed, compares the two.)
 
     ``method="hull"`` (polyhedral cones) uses the polar instead, with no
     program: with the facets a_f·x ≤ β_f of the epsilon hull,
@@ -203,6 +209,8 @@ def task_resistance(contacts, task_vertices, cone="exact", center=None, scale=No
         rows are divided by ρ here as in `closure.equilibrium`, so t* does
         not depend on ρ.
     cone : "exact" or int m
+    center, scale, solver : optional
+        Torque reference c and scale ρ, and the backend of the polar programs.
     method : "lp" or "hull"
 
     Returns
@@ -220,7 +228,8 @@ def task_resistance(contacts, task_vertices, cone="exact", center=None, scale=No
     return task_resistance_of(g, task_vertices, method)
 
 
-def task_resistance_of(g, task_vertices, method="lp"):
+def task_resistance_of(g: MetricContext, task_vertices: ArrayLike, method: str = "lp") -> Score:
+    """`task_resistance` of a `MetricContext` (its closure test and hull shared)."""
     if method not in ("lp", "hull"):
         raise ValueError(f"method must be 'lp' or 'hull', got {method!r}")
     d = g.contacts.dim
@@ -289,8 +298,8 @@ def _polar_backend(kind, solver, entries):
     """The backend of the polar programs: the user's, else DAQP for LPs it takes.
 
     DAQP (a dual active-set method on dense data, re-solved warm from the
-    last active set) solves these d_w-variable LPs exactly and several times
-    faster than an interior-point method (benchmarks/README.md,
+    last active set) solves these d_w-variable LPs exactly and, warm, with
+    less work than an interior-point method (benchmarks/README.md,
     metrics_speed); SOCPs, and LPs whose A (`entries` numbers) is beyond
     what DAQP takes dense, go to the default backend.
     """
@@ -360,7 +369,9 @@ def _unit_gauge_values(g, V):
     return out, first, upper
 
 
-def min_force_for(contacts, wrench, cone="exact", center=None, scale=None, solver=None) -> Score:
+def min_force_for(contacts: ContactSet, wrench: ArrayLike, cone: str | int = "exact",
+                  center: ArrayLike | None = None, scale: float | None = None,
+                  solver: str | None = None) -> Score:
     """The smallest largest normal force with which the contacts resist a wrench.
 
     min_x max_i (normal force of contact i) subject to W x + w = 0, x ∈ K:
@@ -381,12 +392,19 @@ def min_force_for(contacts, wrench, cone="exact", center=None, scale=None, solve
         External wrench in physical units (force, torque about c); gravity
         m·g at the centre of mass is (m g, 0) with center = the centre of
         mass. Independent of ρ.
+    cone, center, scale, solver : optional
+        As for `closure.equilibrium`.
+
+    Notes
+    -----
+    docs/conventions.md, "Equilibrium" and "Quality metrics".
     """
     g = MetricContext(contacts, cone, center, scale, solver)
     return min_force_for_of(g, wrench)
 
 
-def min_force_for_of(g, wrench):
+def min_force_for_of(g: MetricContext, wrench: ArrayLike) -> Score:
+    """`min_force_for` of a `MetricContext` (its cone, reference and solver)."""
     res = equilibrium(g.contacts, wrench, g.cone, objective="max_normal", solver=g.solver,
                       center=g.center, scale=g.scale)
     if not res.feasible:
@@ -394,6 +412,3 @@ def min_force_for_of(g, wrench):
                        backend=res.backend)
     return g.score(res.max_normal, "min_force_for", feasible=True, forces=res.forces,
                    backend=res.backend)
-
-
-# ====================================================================== evaluate

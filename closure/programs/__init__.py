@@ -20,10 +20,21 @@ from .chain import actuator_columns, chain_equilibrium_program, chain_margin_pro
 from .common import cone_list, dense_pattern
 from .equilibrium import OBJECTIVES, equilibrium_program, sum_squares_hessian
 from .margin import margin_program, margin_structure, margin_values, separating_program
-from .metric import (block_tails, gauge_program, polar_program, polar_structure, polar_values,
-                     polar_weights)
-from .synthesis import (milp_program, simplex_vertices, sparse_program, support_program,
-                        vertex_blocks)
+from .metric import (
+                     block_tails,
+                     gauge_program,
+                     polar_program,
+                     polar_structure,
+                     polar_values,
+                     polar_weights,
+)
+from .synthesis import (
+                     milp_program,
+                     simplex_vertices,
+                     sparse_program,
+                     support_program,
+                     vertex_blocks,
+)
 
 __all__ = ["cone_list", "dense_pattern",
            "margin_program", "margin_structure", "margin_values", "separating_program",

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
+from numpy.typing import ArrayLike
 
 from solvers import ConicProgram
 
@@ -19,11 +20,13 @@ from .equilibrium import equilibrium_program
 from .margin import margin_program
 
 
-def chain_margin_program(G: np.ndarray, basis: ConeBasis, free_rows=()) -> ConicProgram:
+def chain_margin_program(G: np.ndarray, basis: ConeBasis,
+                         free_rows: ArrayLike = ()) -> ConicProgram:
     """The margin program over the rows of G that are not in ``free_rows``.
 
     Rows of joints with an unbounded actuator are dropped (the actuator takes
-    any torque there); every other joint row is a joint-torque equation.
+    any torque there); every other joint row is a joint-torque equation
+    (docs/conventions.md, "Planar chains").
     """
     keep = np.setdiff1d(np.arange(G.shape[0]), np.asarray(free_rows, dtype=int))
     return margin_program(G[keep], basis)
@@ -47,7 +50,7 @@ def chain_equilibrium_program(G: np.ndarray, basis: ConeBasis, load: np.ndarray,
 
     ``load`` g and ``torque_bounds`` T (one per actuated joint, inf when
     unbounded) in the scaled units of G (torques divided by ρ). Variables
-    (λ, τ, t) as in `equilibrium_program`.
+    (λ, τ, t) as in `equilibrium_program`; docs/conventions.md, "Planar chains".
     """
     return equilibrium_program(G, basis, load, objective, owner_count,
                                actuators=actuator_columns(G.shape[0], actuated),

@@ -21,14 +21,17 @@ OBJECTIVES = ("feasible", "max_normal", "sum_squares")
 
 def equilibrium_program(W: np.ndarray, basis: ConeBasis, wrench: np.ndarray,
                         objective: str = "feasible", owner_count: int | None = None,
-                        actuators=None, torque_bounds: np.ndarray | None = None) -> ConicProgram:
+                        actuators: sp.spmatrix | np.ndarray | None = None,
+                        torque_bounds: np.ndarray | None = None) -> ConicProgram:
     """Contact weights x in the cones (and free torques τ) with W x + E τ + w = 0.
 
     Variables (x, τ, t): x the weights of the basis columns, τ one torque per
     column of ``actuators`` E (none for a rigid body), t only for
     "max_normal". Rows: the d_w equalities, the cone rows of x, then
     ``|τ_j| ≤ T_j`` for the finite entries of ``torque_bounds``, then the
-    "max_normal" rows.
+    "max_normal" rows. ``wrench`` w is in the scaled units of W (torques
+    divided by ρ); ``owner_count`` is the number of contacts k (default:
+    from ``basis.owner``). docs/conventions.md, "Equilibrium".
 
     objective:
       - "feasible": no cost;

@@ -29,11 +29,13 @@ def margin_program(W: np.ndarray, basis: ConeBasis) -> ConicProgram:
     e the cone axes (every generator, and the first column of every SOC
     block), posed as min −s. Rows: d_w + 1 equalities, then one cone row per
     column. The dual of the first d_w rows is the unresisted wrench direction
-    u when s* ≤ 0 (Gᵢᵀu = yᵢ − s* e₁ ∈ Kᵢ*). Closed ⇔ s* > tol and rank W = d_w.
+    u when s* ≤ 0 (Wᵀu = y_K − s*·e ∈ K*, y_K the duals of the cone rows).
+    Closed ⇔ s* > tol and rank W = d_w. docs/conventions.md, "Force closure".
     """
     d_w, N = W.shape
-    indices, indptr, b, q, cones = _margin_pattern(*margin_structure(W, basis))
-    A = sp.csc_matrix((margin_values(W, basis), indices.copy(), indptr.copy()),
+    structure = margin_structure(W, basis)
+    indices, indptr, b, q, cones, _ = _margin_pattern(*structure)
+    A = sp.csc_matrix((margin_values(W, basis, structure), indices.copy(), indptr.copy()),
                       shape=(d_w + 1 + N, N + 1))
     return ConicProgram.from_trusted(q.copy(), A, b.copy(), cones)
 
@@ -47,26 +49,28 @@ def margin_structure(W: np.ndarray, basis: ConeBasis) -> tuple:
     return W.shape[0], basis.normal.tobytes(), basis.n_nonneg, basis.soc_sizes
 
 
-def margin_values(W: np.ndarray, basis: ConeBasis) -> np.ndarray:
+def margin_values(W: np.ndarray, basis: ConeBasis, structure: tuple | None = None) -> np.ndarray:
     """The CSC nonzeros of the margin program's A, in the order of its pattern.
 
     Column j of x holds (W[:, j], normal_j, −1) in rows (0..d_w−1, d_w,
     d_w + 1 + j); the column of s holds 1 in the cone row of every axis.
+    ``structure``, when given, is `margin_structure` of (W, basis), already
+    computed by the caller.
     """
     d_w, N = W.shape
-    width = d_w + 2
-    data = np.empty(N * width + int(np.count_nonzero(basis.normal)))
-    vals = data[:N * width].reshape(N, width)
-    vals[:, :d_w] = W.T
-    vals[:, d_w] = basis.normal
-    vals[:, d_w + 1] = -1.0
-    data[N * width:] = 1.0
+    key = margin_structure(W, basis) if structure is None else structure
+    data = _margin_pattern(*key)[5].copy()
+    data[:N * (d_w + 2)].reshape(N, d_w + 2)[:, :d_w] = W.T
     return data
 
 
 @lru_cache(maxsize=128)
 def _margin_pattern(d_w, normal_bytes, n_nonneg, soc_sizes):
-    """Everything of the margin program that depends only on its structure (read-only)."""
+    """Everything of the margin program that depends only on its structure (read-only).
+
+    (indices, indptr, b, q, cones, template): the template holds the nonzeros
+    that do not depend on W (normal flags, −1, the axis ones), zeros where W goes.
+    """
     normal = np.frombuffer(normal_bytes, dtype=bool)
     N = normal.size
     width = d_w + 2
@@ -85,9 +89,14 @@ def _margin_pattern(d_w, normal_bytes, n_nonneg, soc_sizes):
     q[N] = -1.0
     cones = [NonNeg(n_nonneg)] if n_nonneg else []
     cones = tuple([Zero(d_w + 1)] + cones + [SOC(size) for size in soc_sizes])
-    for arr in (indices, indptr, b, q):
+    template = np.ones(N * width + axis_rows.size)
+    per_column = template[:N * width].reshape(N, width)
+    per_column[:, :d_w] = 0.0
+    per_column[:, d_w] = normal
+    per_column[:, d_w + 1] = -1.0
+    for arr in (indices, indptr, b, q, template):
         arr.flags.writeable = False
-    return indices, indptr, b, q, cones
+    return indices, indptr, b, q, cones, template
 
 
 def separating_program(W: np.ndarray, basis: ConeBasis) -> ConicProgram:
@@ -98,7 +107,8 @@ def separating_program(W: np.ndarray, basis: ConeBasis) -> ConicProgram:
         minimize  −Σ_normal (Wᵀu)_j   subject to   Wᵀu ∈ K*,   −1 ≤ u ≤ 1
 
     Recovers the "not closed" certificate when a backend gives no usable
-    duals. Its optimum is 0 exactly when no such u ≠ 0 exists.
+    duals. For W of full rank its optimum is 0 exactly when no such u ≠ 0
+    exists. docs/conventions.md, "Certificates".
     """
     d_w, N = W.shape
     A = sp.vstack([-sp.csc_matrix(W.T), sp.identity(d_w), -sp.identity(d_w)], format="csc")

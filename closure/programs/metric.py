@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
+from numpy.typing import ArrayLike
 
 from solvers import ConicProgram, Zero
 
@@ -61,7 +62,11 @@ def polar_program(W: np.ndarray, basis: ConeBasis) -> ConicProgram:
 
 
 def polar_values(W: np.ndarray, basis: ConeBasis) -> np.ndarray:
-    """The CSC nonzeros of the polar program's A (full pattern, column by column)."""
+    """The CSC nonzeros of the polar program's A (full pattern, column by column).
+
+    A = Wᵀ with the rows of every SOC block's tail negated; what a prepared
+    polar solver needs for a new grasp of the same `polar_structure`.
+    """
     values = np.array(W)
     if basis.soc_sizes:
         values[:, block_tails(basis)] *= -1.0
@@ -80,7 +85,7 @@ def block_tails(basis: ConeBasis) -> np.ndarray:
     return tail
 
 
-def polar_weights(Y, basis: ConeBasis) -> np.ndarray:
+def polar_weights(Y: ArrayLike, basis: ConeBasis) -> np.ndarray:
     """Gauge weights x (rows) from the polar program's duals y (rows): SOC tails negated."""
     X = np.array(Y, dtype=float)
     if basis.soc_sizes:

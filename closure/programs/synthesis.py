@@ -38,10 +38,12 @@ def support_program(W: np.ndarray) -> ConicProgram:
     return ConicProgram(np.ones(N), A, b, [Zero(d_w), NonNeg(N)])
 
 
-def vertex_blocks(W: np.ndarray, owner: np.ndarray, k: int):
+def vertex_blocks(W: np.ndarray, owner: np.ndarray, k: int
+                  ) -> tuple[int, np.ndarray, int, sp.csc_matrix, sp.csc_matrix]:
     """Rows shared by the sparse LP and the MILP, over x = (λ⁰ … λ^(d_w), t).
 
-    Returns ``(K, vertices, n_var, eq, cap)``: K = d_w + 1 blocks; ``eq`` the
+    Returns ``(K, vertices, n_var, eq, cap)``: K = d_w + 1 blocks;
+    ``vertices`` the (K, d_w) `simplex_vertices`; n_var = K·N + k; ``eq`` the
     rows W λᵏ (one block per simplex vertex); ``cap`` the rows
     λᵏⱼ − t_owner(j), which the programs bound by 0 (t is the per-finger
     weight cap).

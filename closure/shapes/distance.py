@@ -21,10 +21,9 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-
-from ..validation import real_number
 from numpy.typing import ArrayLike
 
+from ..validation import real_number
 from .base import float_array
 from .cloud import PointCloud
 
