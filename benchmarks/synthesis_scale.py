@@ -73,7 +73,7 @@ def main(argv=None):
     t_greedy, syn = timed(lambda: synthesize(cands, "greedy"))
     t_naive, (naive, tests) = timed(lambda: prune_redundant(cands))
     rows.append((f"greedy, {len(cands)} planar frictionless", f"{t_greedy:.3f}",
-                 f"{len(syn)} fingers, {syn.iterations} LPs", str(syn.found),
+                 f"{len(syn)} fingers, {syn.solves} LPs", str(syn.found),
                  f"{t_naive:.3f} (naive: {tests} closure tests, {naive.size} fingers)",
                  f"{t_naive / t_greedy:.0f}x"))
     for size in (100, 300):
