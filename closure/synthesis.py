@@ -18,8 +18,6 @@ for them is closed for the exact cones too); their formulas are in
 
 from __future__ import annotations
 
-import warnings
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -32,13 +30,12 @@ from .cones import ConeBasis, check_cone, cone_basis
 from .contacts import FRICTIONLESS, SOFT, ContactSet
 from .errors import SynthesisError
 from .programs import milp_program, simplex_vertices, sparse_program, support_program
-from .results import ClosureResult
+from .results import ClosureResult, Existence, Synthesis
 from .wrenches import basis_wrenches, reference
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Iterable, Sequence
 
-    from .certificates import Certificate
     from .chains import ChainCandidates
     from .shapes import Shape
 
@@ -49,110 +46,6 @@ SPATIAL_EDGES = 8
 MIN_MARGIN = 1e-4
 #: the methods of `synthesize` and `chain_synthesize`
 METHODS = ("greedy", "sparse", "milp")
-
-
-@dataclass(frozen=True, repr=False)
-class Existence:
-    """Answer of `exists_closure`: does any closure grasp exist on the candidates?
-
-    Attributes
-    ----------
-    exists : bool
-        Whether all candidates together are force closed.
-    result : ClosureResult
-        Force closure of all candidates together; when no grasp exists its
-        certificate is the wrench no candidate can resist (e.g. a torque
-        about the axis of a frictionless surface of revolution).
-    candidates : ContactSet
-        The candidates tested (a shape's sample).
-
-    Notes
-    -----
-    docs/conventions.md, "Existence and synthesis". ``bool(existence)`` is
-    `exists`.
-    """
-
-    exists: bool
-    result: ClosureResult
-    candidates: ContactSet
-
-    @property
-    def certificate(self) -> Certificate:
-        """The certificate of `result`: an internal force, or the wrench no candidate resists."""
-        return self.result.certificate
-
-    def __bool__(self) -> bool:
-        return bool(self.exists)
-
-    def __repr__(self) -> str:
-        return (f"Existence(exists={self.exists}, candidates={len(self.candidates)}, "
-                f"margin={self.result.margin:.3g}, backend={self.result.backend!r})")
-
-
-@dataclass(frozen=True, repr=False)
-class Synthesis:
-    """A closing subset of the candidates.
-
-    Attributes
-    ----------
-    indices : (f,) int array
-        The chosen candidates (empty when no closure grasp exists).
-    contacts : ContactSet
-        ``candidates[indices]``.
-    result : ClosureResult
-        `force_closure` of the chosen fingers (with the requested cone); when
-        none were chosen (no grasp exists, or none within the MILP's
-        max_fingers, margin or time limit), of all the candidates, whose
-        certificate then tells whether any grasp exists at all.
-    method : str
-        "greedy", "sparse" or "milp".
-    solves : int
-        Programs solved: the support LPs and closure tests of greedy, the
-        reweighted LPs and closure tests of sparse, the one MILP of milp.
-    rounds : int
-        Reweighting rounds of sparse (0 for the other methods).
-    nodes : int or None
-        Branch-and-bound nodes of milp, where the backend reports them.
-    optimal : bool
-        True only for ``milp`` when the solver proved the minimum.
-
-    Notes
-    -----
-    docs/conventions.md, "Existence and synthesis". ``len(synthesis)`` is the
-    number of fingers chosen.
-    """
-
-    indices: np.ndarray
-    contacts: ContactSet
-    result: ClosureResult
-    method: str
-    solves: int
-    rounds: int
-    nodes: int | None
-    optimal: bool
-
-    @property
-    def found(self) -> bool:
-        """True when fingers were chosen and they close the object."""
-        return bool(self.indices.size) and bool(self.result.closed)
-
-    @property
-    def iterations(self) -> int:
-        """Deprecated: `solves` (greedy), `rounds` (sparse) or `nodes` (milp)."""
-        warnings.warn("Synthesis.iterations is deprecated: use solves, rounds or nodes",
-                      DeprecationWarning, stacklevel=2)
-        if self.method == "sparse":
-            return self.rounds
-        if self.method == "milp":
-            return int(self.nodes or 0)
-        return self.solves
-
-    def __len__(self) -> int:
-        return int(self.indices.size)
-
-    def __repr__(self) -> str:
-        return (f"Synthesis({self.method}: {self.indices.size} fingers, "
-                f"closed={self.result.closed}, optimal={self.optimal}, solves={self.solves})")
 
 
 def _candidates(shape_or_candidates, n, spacing, friction, model, torsion, seed, where):
