@@ -32,7 +32,16 @@ from .programs import (
 from .programs.equilibrium import OBJECTIVES
 from .rank import wrench_rank
 from .results import ClosureResult, EquilibriumResult
-from .solving import FAST_SETTINGS, MARGIN_POOL, REUSE_MAX_COLUMNS, backend_order, options_key, take
+from .solving import (
+    FAST_SETTINGS,
+    MARGIN_POOL,
+    REUSE_MAX_COLUMNS,
+    backend_order,
+    check_solver,
+    options_key,
+    solve_in_order,
+    take,
+)
 from .tolerances import CERT_TOL, MARGIN_CHECK
 from .validation import real_number
 from .wrenches import grasp_arrays
@@ -111,8 +120,7 @@ def force_closure(contacts: ContactSet, cone: str | int = "exact", solver: str |
         SVD / null space of W without a solver (backend "rank"/"nullspace").
     """
     tol = check_tol(tol)
-    if solver is not None:
-        solvers.get_backend(solver)
+    check_solver(solver)
     cone, g = setup(contacts, cone, center, scale)
     return closure_of_matrix(contacts, g.basis, g.W, g.center, g.scale, cone, solver, tol, options,
                              g.gram)
@@ -154,14 +162,13 @@ def closure_of_matrix(contacts: ContactSet, basis: ConeBasis, W: np.ndarray, c: 
         if result is not None:
             return result
         reasons.append(f"{order[0]} (reused solver): {why}")
-    program = margin_program(W, basis)
-    for name in order:
-        sol = solvers.solve(program, name, **options)
-        result, why = _interpret_margin(contacts, basis, W, sol, sigma_min, rank_tol, common,
-                                        options)
-        if result is not None:
-            return result
-        reasons.append(f"{name}: {why}")
+    result, failed = solve_in_order(
+        margin_program(W, basis), order, options,
+        lambda sol: _interpret_margin(contacts, basis, W, sol, sigma_min, rank_tol, common,
+                                      options))
+    if result is not None:
+        return result
+    reasons += failed
     raise CertificateError("no backend gave a checkable force-closure answer: "
                            + "; ".join(reasons))
 
@@ -336,6 +343,7 @@ def equilibrium(contacts: ContactSet, wrench: ArrayLike, cone: str | int = "exac
     """
     if objective not in OBJECTIVES:
         raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
+    check_solver(solver)
     cone, g = setup(contacts, cone, center, scale)
     basis, W, c, rho = g.basis, g.W, g.center, g.scale
     d_w, N = W.shape
@@ -345,14 +353,12 @@ def equilibrium(contacts: ContactSet, wrench: ArrayLike, cone: str | int = "exac
     w_scaled = w.copy()
     w_scaled[contacts.dim:] /= rho
     program = equilibrium_program(W, basis, w_scaled, objective, len(contacts))
-    reasons = []
-    for name in backend_order(program.kind, solver):
-        sol = solvers.solve(program, name, **options)
-        result, why = _interpret_equilibrium(contacts, basis, W, w_scaled, sol, objective,
-                                             (cone, c, rho))
-        if result is not None:
-            return result
-        reasons.append(f"{name}: {why}")
+    result, reasons = solve_in_order(
+        program, backend_order(program.kind, solver), options,
+        lambda sol: _interpret_equilibrium(contacts, basis, W, w_scaled, sol, objective,
+                                           (cone, c, rho)))
+    if result is not None:
+        return result
     raise CertificateError("no backend gave a checkable equilibrium answer: "
                            + "; ".join(reasons))
 

@@ -29,8 +29,6 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-import solvers
-
 from .analysis import check_tol, closure_of_matrix, contact_forces
 from .certificates import Certificate, check_balance, check_unresisted
 from .cones import ConeBasis, check_cone, cone_basis
@@ -40,7 +38,7 @@ from .programs import OBJECTIVES, actuator_columns, chain_equilibrium_program
 from .results import ClosureResult, EquilibriumResult
 from .shapes.base import Shape
 from .shapes.distance import distance_to, within
-from .solving import backend_order
+from .solving import backend_order, check_solver, solve_in_order
 from .tolerances import CERT_TOL, MIN_SCALE
 
 if TYPE_CHECKING:
@@ -280,8 +278,7 @@ def chain_force_closure(chain: Chain, contacts: ContactSet, body: ArrayLike,
     if not isinstance(chain, Chain):
         raise ValueError(f"chain must be a Chain, got {type(chain).__name__}")
     tol = check_tol(tol)
-    if solver is not None:
-        solvers.get_backend(solver)
+    check_solver(solver)
     G, basis = chain.generalized_basis(contacts, body, cone)
     return closure_of_matrix(contacts, basis, G[chain.closure_rows], chain.center, chain.scale,
                              "exact", solver, tol, options)
@@ -317,6 +314,7 @@ def chain_equilibrium(chain: Chain, contacts: ContactSet, body: ArrayLike, load:
     if objective not in OBJECTIVES:
         raise ValueError(f"objective must be 'feasible', 'max_normal' or 'sum_squares', "
                          f"got {objective!r}")
+    check_solver(solver)
     G, basis = chain.generalized_basis(contacts, body)
     d, N = G.shape
     g = np.asarray(load, dtype=float)
@@ -329,18 +327,22 @@ def chain_equilibrium(chain: Chain, contacts: ContactSet, body: ArrayLike, load:
     program = chain_equilibrium_program(G, basis, g_scaled, chain.actuated, limits, objective,
                                         len(contacts))
     E = actuator_columns(d, chain.actuated)
-    reasons = []
-    uncertified = None
-    for name in backend_order(program.kind, solver):
-        sol = solvers.solve(program, name, **options)
+    uncertified = []
+
+    def interpret(sol):
         result, why = _interpret_chain_equilibrium(chain, contacts, basis, G, E, g_scaled, sol,
                                                    objective, act, limits)
-        if result is not None and (result.feasible or result.certificate is not None):
-            return result
-        uncertified = uncertified or result
-        reasons.append(f"{name}: {why or 'infeasible without a checkable certificate'}")
-    if uncertified is not None:
-        return uncertified
+        if result is not None and not result.feasible and result.certificate is None:
+            uncertified.append(result)
+            return None, "infeasible without a checkable certificate"
+        return result, why
+
+    result, reasons = solve_in_order(program, backend_order(program.kind, solver), options,
+                                     interpret)
+    if result is not None:
+        return result
+    if uncertified:
+        return uncertified[0]
     raise CertificateError("no backend gave a checkable chain equilibrium answer: "
                            + "; ".join(reasons))
 

@@ -40,6 +40,18 @@ def _float_array(value, name):
         raise ValueError(f"{name} must be a (k, 2) or (k, 3) array of numbers") from None
 
 
+def row_norms(X: np.ndarray) -> np.ndarray:
+    """Euclidean norm of every row of a finite 2-D array, safe from overflow and underflow.
+
+    ‖x‖ = m·‖x/m‖ with m = max|xᵢ|, so rows of 1e-200 or 1e200 get their true
+    length (a plain sum of squares would give 0 or inf); 0 for a zero row.
+    """
+    big = np.abs(X).max(axis=1, initial=0.0)
+    safe = np.where(big > 0.0, big, 1.0)
+    scaled = X / safe[:, None]
+    return big * np.sqrt(np.einsum("ij,ij->i", scaled, scaled))
+
+
 def check_reference(center: ArrayLike | None, scale: float | None,
                     dim: int) -> tuple[np.ndarray | None, float | None]:
     """The validated torque reference point c and scale ρ, each None when not given.
@@ -192,8 +204,8 @@ class ContactSet:
             raise ValueError("points must be finite (no NaN or inf)")
         if not np.isfinite(normals).all():
             raise ValueError("normals must be finite (no NaN or inf)")
-        lengths = np.linalg.norm(normals, axis=1)
-        if (lengths <= 1e-12).any():
+        lengths = row_norms(normals)
+        if not lengths.all():
             raise ValueError(f"normals must be nonzero; normal {int(np.argmin(lengths))} "
                              "has zero length")
         k, dim = points.shape

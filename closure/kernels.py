@@ -5,7 +5,7 @@
 screen of `closure.rank.wrench_rank` compute with numpy for a grasp whose
 contacts are all hard with μ > 0 in space:
 
-- c = mean of the points, ρ = max ‖pᵢ − c‖ (1 below 1e-12), unless given;
+- c = mean of the points, ρ = max ‖pᵢ − c‖ (1 when every point is c), unless given;
 - the frame (u, v, n) of Duff et al. (JCGT 2017), with s = sign(n_z),
   a = −1/(s + n_z): u = e_x + s n_x w, v = s e_y + n_y w, w = (a n_x, a n_y, −1);
 - the cone columns (n, μu, μv) (exact) or n + μ(cos θⱼ u + sin θⱼ v),
@@ -82,16 +82,20 @@ def _hard_grasp(points, normals, mu, m, center, scale):
     r = np.empty((k, 3))
     far = 0.0
     for i in range(k):
-        d2 = 0.0
+        big = 0.0
         for j in range(3):
             r[i, j] = points[i, j] - c[j]
-            d2 += r[i, j] * r[i, j]
-        far = max(far, d2)
+            big = max(big, abs(r[i, j]))
+        if big > 0.0:
+            d2 = 0.0
+            for j in range(3):
+                d2 += (r[i, j] / big) ** 2
+            far = max(far, big * math.sqrt(d2))
     if scale > 0.0:
         rho = scale
     else:
-        rho = math.sqrt(far)
-        if not rho > 1e-12:
+        rho = far
+        if not rho > 0.0:
             rho = 1.0
     per = 3 if m == 0 else m
     n_cols = k * per

@@ -14,6 +14,7 @@ The one home of the toolkit's solver-reuse policy:
 from __future__ import annotations
 
 from collections.abc import Callable, Hashable
+from typing import Any
 
 import solvers
 
@@ -41,6 +42,50 @@ POLAR_POOL = solvers.PreparedPool(size=16, per_key=2)
 def backend_order(kind: solvers.ProgramClass, solver: str | None) -> tuple[str, ...]:
     """The requested (or default) backend for `kind`, then up to two direct ones to retry."""
     return solvers.fallback_order(kind, solver, 3)
+
+
+def check_solver(solver: str | None) -> None:
+    """Refuse an unknown or missing backend before any work (`solvers.SolverError`
+    naming the installed ones); None (the default order) passes."""
+    if solver is not None:
+        solvers.get_backend(solver)
+
+
+def fallback_options(options: dict) -> dict:
+    """The options a fallback backend gets: only the common ones (`solvers.COMMON_OPTIONS`).
+
+    Options named for one solver (Clarabel's ``presolve_enable``, HiGHS's
+    ``presolve`` ...) would be refused by, or mean something else to, the
+    next backend of the order.
+    """
+    return {key: value for key, value in options.items() if key in solvers.COMMON_OPTIONS}
+
+
+def solve_in_order(program: solvers.ConicProgram, order: tuple[str, ...], options: dict,
+                   interpret: Callable[[solvers.Solution], tuple[Any, str]]
+                   ) -> tuple[Any, list[str]]:
+    """The first answer of the backends in ``order`` that ``interpret`` accepts.
+
+    Each backend solves `program` (the first with all of ``options``, the
+    others with `fallback_options`); ``interpret(solution)`` returns
+    ``(result, "")`` for an answer whose certificate checks, or ``(None,
+    reason)``. A backend that raises `solvers.SolverError` (it crashed,
+    refused the program or its options) is passed over like one whose
+    answer fails. Returns ``(result or None, reasons)``, one reason per
+    backend that failed.
+    """
+    reasons = []
+    for i, name in enumerate(order):
+        try:
+            sol = solvers.solve(program, name, **(options if i == 0 else fallback_options(options)))
+        except solvers.SolverError as exc:
+            reasons.append(f"{name}: raised {exc}")
+            continue
+        result, why = interpret(sol)
+        if result is not None:
+            return result, reasons
+        reasons.append(f"{name}: {why}")
+    return None, reasons
 
 
 def options_key(options: dict) -> tuple | None:
@@ -78,4 +123,4 @@ def take(pool: solvers.PreparedPool, key: Hashable, build: Callable[[], solvers.
 
 
 __all__ = ["FAST_SETTINGS", "REUSE_MAX_COLUMNS", "MARGIN_POOL", "POLAR_POOL", "backend_order",
-           "options_key", "take"]
+           "check_solver", "fallback_options", "solve_in_order", "options_key", "take"]

@@ -31,6 +31,7 @@ from .contacts import FRICTIONLESS, SOFT, ContactSet
 from .errors import SynthesisError
 from .programs import milp_program, simplex_vertices, sparse_program, support_program
 from .results import ClosureResult, Existence, Synthesis
+from .solving import check_solver
 from .wrenches import basis_wrenches, reference
 
 if TYPE_CHECKING:
@@ -311,8 +312,7 @@ def check_synthesis_arguments(candidates: ContactSet, method: str, margin: float
         time_limit = _number(time_limit, "time_limit")
         if not time_limit > 0:
             raise ValueError(f"time_limit must be a number of seconds > 0, got {time_limit!r}")
-    if solver is not None:
-        solvers.get_backend(solver)
+    check_solver(solver)
     return margin, time_limit
 
 

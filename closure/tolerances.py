@@ -42,8 +42,9 @@ ZERO_TOL = 1e-10
 #: hull lies in a slab of half-width σ_min, so its inradius is below that
 FLAT_TOL = 1e-10
 
-#: a reference scale ρ below this (all contacts at the reference point) falls back to 1
-MIN_SCALE = 1e-12
+#: a default reference scale ρ at or below this (every contact at the reference point)
+#: falls back to 1; 0, so that the answers do not depend on the units of the points
+MIN_SCALE = 0.0
 
 __all__ = ["RANK_TOL", "GRAM_SCREEN", "CERT_TOL", "MARGIN_CHECK", "RESIDUAL_TOL", "SLACK_TOL",
            "DIRECTION_TOL", "ZERO_TOL", "FLAT_TOL", "MIN_SCALE"]

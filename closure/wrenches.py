@@ -12,7 +12,6 @@ metrics do, so results carry the c and ρ used.
 
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
 import numpy as np
@@ -20,7 +19,7 @@ from numpy.typing import ArrayLike
 
 from . import kernels
 from .cones import ConeBasis, check_cone, cone_basis
-from .contacts import FRICTIONLESS, SOFT, ContactSet, check_reference, cross3
+from .contacts import FRICTIONLESS, SOFT, ContactSet, check_reference, cross3, row_norms
 from .grasp_arrays import GraspArrays
 from .tolerances import MIN_SCALE
 
@@ -67,8 +66,7 @@ def reference(contacts: ContactSet, center: ArrayLike | None = None,
     else:
         c = center
     if scale is None:
-        r = points - c
-        r = math.sqrt(float(np.einsum("ij,ij->i", r, r).max())) if k else 0.0
+        r = float(row_norms(points - c).max()) if k else 0.0
         rho = r if r > MIN_SCALE else 1.0
     else:
         rho = scale

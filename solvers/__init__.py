@@ -19,6 +19,7 @@ This package knows nothing about grasps; `closure` imports it, never the reverse
 from .backend import Backend, PreparedPool, PreparedSolver
 from .conic import SOC, ConicProgram, NonNeg, ProgramClass, Zero
 from .errors import InputError, SolverError
+from .options import COMMON as COMMON_OPTIONS
 from .registry import (
     accepts,
     available_backends,
@@ -33,7 +34,7 @@ from .registry import (
 )
 from .solution import Solution, Status
 
-__all__ = [
+__all__ = ["COMMON_OPTIONS",
     "SOC",
     "Backend",
     "ConicProgram",

@@ -9,12 +9,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-import solvers
-
 from ..analysis import force_closure
 from ..cones import check_cone, cone_basis
 from ..contacts import ContactSet
 from ..errors import MetricError
+from ..solving import check_solver
 from ..tolerances import FLAT_TOL, ZERO_TOL
 from ..wrenches import basis_wrenches, reference
 
@@ -140,8 +139,7 @@ class MetricContext:
         self.contacts = contacts
         self.cone = check_cone(cone)
         self.center, self.scale = reference(contacts, center, scale)
-        if solver is not None:
-            solvers.get_backend(solver)
+        check_solver(solver)
         self.solver = solver
         self._cache = {}
 

@@ -16,7 +16,7 @@ from ..contacts import ContactSet
 from ..errors import CertificateError, MetricError
 from ..programs import gauge_program, polar_program, polar_structure, polar_values, polar_weights
 from ..rank import singular_values
-from ..solving import POLAR_POOL, backend_order, take
+from ..solving import POLAR_POOL, backend_order, solve_in_order, take
 from ..tolerances import CERT_TOL, RESIDUAL_TOL, SLACK_TOL, ZERO_TOL
 from .base import MetricContext, Score
 from .hull import convex_hull
@@ -338,11 +338,14 @@ def _unit_gauge_values(g, V):
     kind = solvers.ProgramClass.LP if basis.is_polyhedral else solvers.ProgramClass.SOCP
     first = _polar_backend(kind, g.solver, W.size)
     key = (first, polar_structure(W, basis))
-    prepared, fresh = take(POLAR_POOL, key, lambda: polar_program(W, basis), first, {})
-    sols = (prepared.solve_many(q=-V) if fresh
-            else prepared.solve_many(q=-V, A=polar_values(W, basis)))
-    POLAR_POOL.give(key, prepared)
-    out, upper = _polar_answers(W, basis, V, sols)
+    try:
+        prepared, fresh = take(POLAR_POOL, key, lambda: polar_program(W, basis), first, {})
+        sols = (prepared.solve_many(q=-V) if fresh
+                else prepared.solve_many(q=-V, A=polar_values(W, basis)))
+        POLAR_POOL.give(key, prepared)
+        out, upper = _polar_answers(W, basis, V, sols)
+    except solvers.SolverError:
+        out, upper = np.full(V.shape[0], np.nan), np.full(V.shape[0], np.inf)
     missing = np.flatnonzero(np.isnan(out))
     if missing.size:
         polar = polar_program(W, basis)
@@ -351,16 +354,19 @@ def _unit_gauge_values(g, V):
                  if program.kind in solvers.get_backend(name).classes]
         for j in missing:
             v = V[j]
-            t, up = _polar_answers(W, basis, v[None, :], [solvers.solve(polar.with_data(q=-v),
-                                                                        first)])
-            value, upper[j] = float(t[0]), float(up[0])
-            b = program.b.copy()
-            b[:d_w] = v
-            for name in order:
-                if not np.isnan(value):
-                    break
-                value = _gauge_answer(W, basis, v, solvers.solve(program.with_data(b=b), name))
-                value = np.nan if value is None else value
+            try:
+                sol = solvers.solve(polar.with_data(q=-v), first)
+                t, up = _polar_answers(W, basis, v[None, :], [sol])
+                value, upper[j] = float(t[0]), float(up[0])
+            except solvers.SolverError:
+                value = np.nan
+            if np.isnan(value):
+                b = program.b.copy()
+                b[:d_w] = v
+                found, _ = solve_in_order(
+                    program.with_data(b=b), tuple(order), {},
+                    lambda sol, v=v: (_gauge_answer(W, basis, v, sol), "fails its check"))
+                value = np.nan if found is None else found
                 upper[j] = value if value == 0.0 else np.inf
             if np.isnan(value):
                 raise CertificateError(f"no backend of {[first] + order} gave a checkable "
