@@ -352,11 +352,13 @@ def equilibrium(contacts: ContactSet, wrench: ArrayLike, cone: str | int = "exac
         raise ValueError(f"wrench must be a finite array of shape ({d_w},), got {np.shape(wrench)}")
     w_scaled = w.copy()
     w_scaled[contacts.dim:] /= rho
-    program = equilibrium_program(W, basis, w_scaled, objective, len(contacts))
+    size = load_scale(w_scaled)
+    w_unit = w_scaled / size
+    program = equilibrium_program(W, basis, w_unit, objective, len(contacts))
     result, reasons = solve_in_order(
         program, backend_order(program.kind, solver), options,
-        lambda sol: _interpret_equilibrium(contacts, basis, W, w_scaled, sol, objective,
-                                           (cone, c, rho)))
+        lambda sol: _interpret_equilibrium(contacts, basis, W, w_unit, sol, objective,
+                                           (cone, c, rho), size))
     if result is not None:
         return result
     raise CertificateError("no backend gave a checkable equilibrium answer: "
@@ -376,7 +378,18 @@ def physical_direction(cert: Certificate, dim: int, rho: float) -> Certificate:
     return Certificate(cert.kind, None, u, cert.residual, cert.slack, cert.sigma_min)
 
 
-def _interpret_equilibrium(contacts, basis, W, w, sol, objective, conventions):
+def load_scale(load: np.ndarray) -> float:
+    """‖w‖∞ of a (scaled) load, the factor equilibrium divides it by for the solve; 1 for 0.
+
+    Equilibrium is homogeneous: forces x balance w exactly when αx balance αw
+    (α > 0), so the solve and its checks run on the unit load w/‖w‖∞, whose
+    tolerances are then relative to the load, and the forces are scaled back.
+    """
+    size = float(np.abs(load).max(initial=0.0))
+    return size if size > 0.0 else 1.0
+
+
+def _interpret_equilibrium(contacts, basis, W, w, sol, objective, conventions, size):
     cone, c, rho = conventions
     d_w, N = W.shape
     if sol.status.is_optimal and sol.x is not None:
@@ -384,10 +397,11 @@ def _interpret_equilibrium(contacts, basis, W, w, sol, objective, conventions):
         residual, _, why = check_balance(W, basis, x, w)
         if why:
             return None, why
-        forces, torsion = contact_forces(contacts, basis, x)
+        forces, torsion = contact_forces(contacts, basis, x * size)
         normal = np.einsum("ij,ij->i", forces, contacts.normals)
         return EquilibriumResult(True, forces, torsion, float(normal.max(initial=0.0)), objective,
-                                 residual, None, sol, cone, c, rho, sol.backend), ""
+                                 residual * size, None, sol, cone, c, rho, sol.backend,
+                                 size), ""
     if sol.status.is_infeasible and sol.y is not None:
         u = sol.y[:d_w]
         norm = np.linalg.norm(u)
@@ -396,11 +410,11 @@ def _interpret_equilibrium(contacts, basis, W, w, sol, objective, conventions):
             if cert is not None:
                 cert = physical_direction(cert, contacts.dim, rho)
                 return EquilibriumResult(False, None, None, float("nan"), objective, float("nan"),
-                                         cert, sol, cone, c, rho, sol.backend), ""
+                                         cert, sol, cone, c, rho, sol.backend, size), ""
             return None, f"infeasible but the certificate fails: {why}"
         return None, "infeasible but the certificate has no positive load component"
     return None, f"solver status {sol.status}"
 
 
 __all__ = ["force_closure", "form_closure", "equilibrium", "closure_of_matrix", "contact_forces",
-           "setup", "check_tol", "physical_direction", "CertificateError"]
+           "setup", "check_tol", "physical_direction", "load_scale", "CertificateError"]

@@ -29,7 +29,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .analysis import check_tol, closure_of_matrix, contact_forces
+from .analysis import check_tol, closure_of_matrix, contact_forces, load_scale
 from .certificates import Certificate, check_balance, check_unresisted
 from .cones import ConeBasis, check_cone, cone_basis
 from .contacts import ContactSet, check_reference, concatenate
@@ -39,7 +39,7 @@ from .results import ClosureResult, EquilibriumResult
 from .shapes.base import Shape
 from .shapes.distance import distance_to, within
 from .solving import backend_order, check_solver, solve_in_order
-from .tolerances import CERT_TOL, MIN_SCALE
+from .tolerances import CERT_TOL, MIN_SCALE, SLACK_TOL
 
 if TYPE_CHECKING:
     from .shapes import Shape
@@ -302,10 +302,11 @@ def chain_equilibrium(chain: Chain, contacts: ContactSet, body: ArrayLike, load:
     Returns
     -------
     EquilibriumResult
-        ``forces`` per contact. The actuated joints' torques, in physical
-        units and in the order of the actuated joints, are
-        ``solution.x[N:N + a] * chain.scale`` (N = number of cone generators,
-        a = number of actuated joints). When infeasible, a certificate u (in
+        ``forces`` per contact; ``joint_torques`` the actuated joints'
+        torques, in physical units and in the order of the actuated joints
+        (``solution.x[N:N + a] * chain.scale * load_scale``, N = number of
+        cone generators, a = number of actuated joints: the solve is of the
+        load divided by its largest scaled entry). When infeasible, a certificate u (in
         the units of the load) with Gᵀu in the dual cones, where the solver
         gave a Farkas direction that passes the check (else None).
     """
@@ -323,7 +324,9 @@ def chain_equilibrium(chain: Chain, contacts: ContactSet, body: ArrayLike, load:
     g_scaled = g.copy()
     g_scaled[2:] /= chain.scale
     act = np.flatnonzero(chain.actuated)
-    limits = chain.torque_limits[act] / chain.scale
+    size = load_scale(g_scaled)
+    g_scaled = g_scaled / size
+    limits = chain.torque_limits[act] / chain.scale / size
     program = chain_equilibrium_program(G, basis, g_scaled, chain.actuated, limits, objective,
                                         len(contacts))
     E = actuator_columns(d, chain.actuated)
@@ -331,7 +334,7 @@ def chain_equilibrium(chain: Chain, contacts: ContactSet, body: ArrayLike, load:
 
     def interpret(sol):
         result, why = _interpret_chain_equilibrium(chain, contacts, basis, G, E, g_scaled, sol,
-                                                   objective, act, limits)
+                                                   objective, act, limits, size)
         if result is not None and not result.feasible and result.certificate is None:
             uncertified.append(result)
             return None, "infeasible without a checkable certificate"
@@ -347,19 +350,24 @@ def chain_equilibrium(chain: Chain, contacts: ContactSet, body: ArrayLike, load:
                            + "; ".join(reasons))
 
 
-def _interpret_chain_equilibrium(chain, contacts, basis, G, E, g, sol, objective, act, limits):
+def _interpret_chain_equilibrium(chain, contacts, basis, G, E, g, sol, objective, act, limits,
+                                 size):
     d, N = G.shape
-    conventions = ("exact", chain.center, chain.scale, sol.backend)
+    conventions = ("exact", chain.center, chain.scale, sol.backend, size)
     if sol.ok and sol.x is not None:
         x = sol.x[:N]
         tau = sol.x[N:N + act.size]
         residual, _, why = check_balance(G, basis, x, g, E @ tau)
         if why:
             return None, why
-        forces, torsion = contact_forces(contacts, basis, x)
+        over = np.abs(tau) - limits
+        if over.size and not over.max() <= SLACK_TOL * (1.0 + float(np.abs(g).max())):
+            return None, f"actuator torques beyond their limits by {over.max():.2e}"
+        forces, torsion = contact_forces(contacts, basis, x * size)
         normal = np.einsum("ij,ij->i", forces, contacts.normals)
         return EquilibriumResult(True, forces, torsion, float(normal.max(initial=0.0)), objective,
-                                 residual, None, sol, *conventions), ""
+                                 residual * size, None, sol, *conventions,
+                                 tau * (size * chain.scale)), ""
     if sol.status.is_infeasible:
         cert = None
         if sol.y is not None:

@@ -104,10 +104,18 @@ class EquilibriumResult:
         that no forces in the cones balance w_ext. u is in the units of the
         load as passed (force, torque about `center`), not the scaled ones.
     solution : solvers.Solution
-        The solver's answer.
+        The solver's answer to the program of the load divided by
+        `load_scale` (its largest entry in scaled units), so that the solve
+        and its checks do not depend on the size of the load: the forces
+        are `load_scale` times the solution's.
     cone, center, scale, backend : conventions used
         Friction cone model, torque reference c and scale ρ, and the
         backend that answered.
+    load_scale : float
+        ‖w‖∞ of the load in scaled units (torques over ρ); 1 for a zero load.
+    joint_torques : (a,) array or None
+        `chain_equilibrium` only: the torques of the actuated joints, in
+        physical units, in the order of the actuated joints.
 
     Notes
     -----
@@ -126,6 +134,8 @@ class EquilibriumResult:
     center: np.ndarray
     scale: float
     backend: str
+    load_scale: float = 1.0
+    joint_torques: np.ndarray | None = None
 
     def __bool__(self) -> bool:
         return bool(self.feasible)

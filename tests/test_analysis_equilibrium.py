@@ -213,3 +213,31 @@ def test_equilibrium_result_fields():
     assert "feasible=True" in repr(res) and len(repr(res)) < 200
     with pytest.raises(dataclasses.FrozenInstanceError):
         res.feasible = False
+
+
+# ----------------------------------------------------------------- loads of any size (issue 13)
+def test_one_finger_cannot_balance_a_tiny_load_along_its_push():
+    # one frictionless finger at the origin pushes +x; a load +x (the same way) needs a pull,
+    # so no force balances it, whatever its size. With tolerances absolute in the load this
+    # "balanced" 1e-10 with a pulling force of −8e-11.
+    finger = ContactSet([[0.0, 0.0]], [[1.0, 0.0]])
+    for size in (1e-12, 1e-10, 1.0, 1e12):
+        res = equilibrium(finger, [size, 0.0, 0.0])
+        assert not res.feasible
+        u = res.certificate.wrench             # u·w > 0 and u·(finger's wrench) ≥ 0
+        assert u @ [1.0, 0.0, 0.0] > 0 and u[0] >= -1e-9
+
+
+@pytest.mark.parametrize("objective", ["max_normal", "sum_squares"])
+@pytest.mark.parametrize("size", [1e-12, 1e-6, 1e6, 1e12])
+def test_equilibrium_scales_with_the_load(objective, size):
+    # two fingers squeezing x with μ = 0.5 hold a unit load along −y with normal forces
+    # 1 each (0.5 vertical per finger at μ = 0.5); a load α times as large needs α times the
+    # forces (equilibrium is homogeneous), with the same relative accuracy
+    grasp = ContactSet([[-1, 0], [1, 0]], [[1, 0], [-1, 0]], friction=0.5)
+    res = equilibrium(grasp, [0.0, -size, 0.0], objective=objective)
+    assert res.feasible and res.load_scale == pytest.approx(size)
+    assert res.max_normal == pytest.approx(size, rel=1e-6)
+    np.testing.assert_allclose(res.forces, [[size, 0.5 * size], [-size, 0.5 * size]],
+                               rtol=1e-6, atol=1e-6 * size)
+    assert res.residual <= 1e-6 * size

@@ -65,8 +65,10 @@ def test_equilibrium_of_a_cantilever_passive_vs_actuated():
                                [0, 0], g)
         assert ok.feasible
         np.testing.assert_allclose(ok.forces, [[0, 0.5], [0, 4.5]], atol=1e-6)
-        # the actuator torque τ = 1, documented as solution.x[N:N + a] · ρ (N = 2 generators)
-        assert ok.solution.x[2] * two_slabs().scale == pytest.approx(1.0, abs=1e-6)
+        # the actuator torque τ = 1: `joint_torques`, which is solution.x[N:N + a] · ρ ·
+        # load_scale (N = 2 generators; the solve is of the load over its largest entry)
+        assert ok.joint_torques == pytest.approx([1.0], abs=1e-6)
+        assert ok.solution.x[2] * two_slabs().scale * ok.load_scale == pytest.approx(1.0, abs=1e-6)
 
     weak = two_slabs(actuated=[True], torque_limits=0.5)          # 0.5 < 1 needed
     short = chain_equilibrium(weak, supports, [0, 0], g)
@@ -75,3 +77,16 @@ def test_equilibrium_of_a_cantilever_passive_vs_actuated():
     # and |τ| ≤ T, uᵀ(Σλg_i + τ e_joint + g) ≥ 0 − T|u_joint| + uᵀg > 0
     u = short.certificate.wrench
     assert (G.T @ u >= -1e-6).all() and u @ g > 0.5 * abs(u[3]) + 1e-9
+
+
+@pytest.mark.parametrize("size", [1e-12, 1e12])
+def test_chain_equilibrium_scales_with_the_load(size):
+    # the cantilever above with its actuator: forces (0, 1/2), (0, 9/2) and τ = 1 for the
+    # gravity load g; a load α·g needs α times all of them
+    supports = ContactSet([[0.5, 0], [1.5, 0]], [[0, 1]] * 2)
+    g = gravity(4, 1)
+    res = chain_equilibrium(two_slabs(actuated=[True]), supports, [0, 0], size * g)
+    assert res.feasible
+    np.testing.assert_allclose(res.forces, size * np.array([[0, 0.5], [0, 4.5]]),
+                               atol=1e-6 * size)
+    assert res.joint_torques == pytest.approx([size], rel=1e-6)
