@@ -65,6 +65,19 @@ def check_tol(tol: float) -> float:
     return real_number(tol, "tol", 0.0)
 
 
+def solver_options(options: dict) -> dict:
+    """The options of a closure call as the solver gets them: ``solver_tol`` is its ``tol``.
+
+    (``tol`` of `force_closure` is the margin threshold, so the solver's own
+    tolerance travels as ``solver_tol``.)
+    """
+    if "solver_tol" not in options:
+        return options
+    out = dict(options)
+    out["tol"] = out.pop("solver_tol")
+    return out
+
+
 def contact_forces(contacts: ContactSet, basis: ConeBasis, weights: np.ndarray
                    ) -> tuple[np.ndarray, np.ndarray]:
     """Per-contact forces (k, d) and torsional moments (k,) from basis weights.
@@ -120,7 +133,7 @@ def force_closure(contacts: ContactSet, cone: str | int = "exact", solver: str |
         SVD / null space of W without a solver (backend "rank"/"nullspace").
     """
     tol = check_tol(tol)
-    check_solver(solver)
+    check_solver(solver, solver_options(options))
     cone, g = setup(contacts, cone, center, scale)
     return closure_of_matrix(contacts, g.basis, g.W, g.center, g.scale, cone, solver, tol, options,
                              g.gram)
@@ -147,8 +160,7 @@ def closure_of_matrix(contacts: ContactSet, basis: ConeBasis, W: np.ndarray, c: 
         return ClosureResult(False, float("nan"), None, None, cert, None, backend="rank", **common)
     if basis.is_polyhedral and N == d_w + 1:
         return _nullspace_closure(contacts, basis, W, sigma_min, rank_tol, common)
-    if "solver_tol" in options:
-        options["tol"] = options.pop("solver_tol")
+    options = solver_options(options)
     kind = solvers.ProgramClass.LP if basis.is_polyhedral else solvers.ProgramClass.SOCP
     order = backend_order(kind, solver)
     reasons = []
@@ -343,7 +355,7 @@ def equilibrium(contacts: ContactSet, wrench: ArrayLike, cone: str | int = "exac
     """
     if objective not in OBJECTIVES:
         raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
-    check_solver(solver)
+    check_solver(solver, options)
     cone, g = setup(contacts, cone, center, scale)
     basis, W, c, rho = g.basis, g.W, g.center, g.scale
     d_w, N = W.shape
@@ -417,4 +429,5 @@ def _interpret_equilibrium(contacts, basis, W, w, sol, objective, conventions, s
 
 
 __all__ = ["force_closure", "form_closure", "equilibrium", "closure_of_matrix", "contact_forces",
-           "setup", "check_tol", "physical_direction", "load_scale", "CertificateError"]
+           "setup", "check_tol", "physical_direction", "load_scale", "solver_options",
+           "CertificateError"]

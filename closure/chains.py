@@ -29,7 +29,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .analysis import check_tol, closure_of_matrix, contact_forces, load_scale
+from .analysis import check_tol, closure_of_matrix, contact_forces, load_scale, solver_options
 from .certificates import Certificate, check_balance, check_unresisted
 from .cones import ConeBasis, check_cone, cone_basis
 from .contacts import ContactSet, check_reference, concatenate
@@ -278,7 +278,7 @@ def chain_force_closure(chain: Chain, contacts: ContactSet, body: ArrayLike,
     if not isinstance(chain, Chain):
         raise ValueError(f"chain must be a Chain, got {type(chain).__name__}")
     tol = check_tol(tol)
-    check_solver(solver)
+    check_solver(solver, solver_options(options))
     G, basis = chain.generalized_basis(contacts, body, cone)
     return closure_of_matrix(contacts, basis, G[chain.closure_rows], chain.center, chain.scale,
                              "exact", solver, tol, options)
@@ -315,7 +315,7 @@ def chain_equilibrium(chain: Chain, contacts: ContactSet, body: ArrayLike, load:
     if objective not in OBJECTIVES:
         raise ValueError(f"objective must be 'feasible', 'max_normal' or 'sum_squares', "
                          f"got {objective!r}")
-    check_solver(solver)
+    check_solver(solver, options)
     G, basis = chain.generalized_basis(contacts, body)
     d, N = G.shape
     g = np.asarray(load, dtype=float)

@@ -259,6 +259,13 @@ class ContactSet:
                       stacklevel=2)
         return self.model_codes
 
+    @model.setter
+    def model(self, codes: np.ndarray) -> None:
+        """Deprecated: assigns `model_codes`."""
+        warnings.warn("ContactSet.model is deprecated: use model_codes", DeprecationWarning,
+                      stacklevel=2)
+        self.model_codes = codes
+
     def __len__(self) -> int:
         return self.points.shape[0]
 

@@ -44,11 +44,18 @@ def backend_order(kind: solvers.ProgramClass, solver: str | None) -> tuple[str, 
     return solvers.fallback_order(kind, solver, 3)
 
 
-def check_solver(solver: str | None) -> None:
-    """Refuse an unknown or missing backend before any work (`solvers.SolverError`
-    naming the installed ones); None (the default order) passes."""
+def check_solver(solver: str | None, options: dict | None = None) -> None:
+    """Refuse an unknown or missing backend, and bad common options, before any work.
+
+    An unknown backend is a `solvers.SolverError` naming the installed ones
+    (None, the default order, passes); a bad ``tol``, ``time_limit``,
+    ``max_iter`` or ``verbose`` a ValueError naming it (`solvers.check_options`),
+    on every path, also those that need no solver.
+    """
     if solver is not None:
         solvers.get_backend(solver)
+    if options:
+        solvers.check_options(options)
 
 
 def fallback_options(options: dict) -> dict:
@@ -71,9 +78,12 @@ def solve_in_order(program: solvers.ConicProgram, order: tuple[str, ...], option
     ``(result, "")`` for an answer whose certificate checks, or ``(None,
     reason)``. A backend that raises `solvers.SolverError` (it crashed,
     refused the program or its options) is passed over like one whose
-    answer fails. Returns ``(result or None, reasons)``, one reason per
-    backend that failed.
+    answer fails. The first backend (the one the user asked for) must take
+    the program's class: `solvers.SolverError` naming those that can, as
+    `solvers.solve` says. Returns ``(result or None, reasons)``, one reason
+    per backend that failed.
     """
+    solvers.get_backend(order[0]).check_class(program)
     reasons = []
     for i, name in enumerate(order):
         try:

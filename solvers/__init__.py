@@ -20,6 +20,7 @@ from .backend import Backend, PreparedPool, PreparedSolver
 from .conic import SOC, ConicProgram, NonNeg, ProgramClass, Zero
 from .errors import InputError, SolverError
 from .options import COMMON as COMMON_OPTIONS
+from .options import check_options
 from .registry import (
     accepts,
     available_backends,
@@ -34,7 +35,7 @@ from .registry import (
 )
 from .solution import Solution, Status
 
-__all__ = ["COMMON_OPTIONS",
+__all__ = ["COMMON_OPTIONS", "check_options",
     "SOC",
     "Backend",
     "ConicProgram",

@@ -9,8 +9,11 @@ options through to the solver.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any
+
+import numpy as np
 
 from .errors import InputError
 
@@ -45,6 +48,40 @@ _VERBOSE = {
 }
 
 
+def check_options(options: Mapping[str, Any]) -> None:
+    """Refuse bad values of the common options before any work, naming the option.
+
+    ``tol``: a finite number ≥ 0; ``time_limit``: a finite number > 0;
+    ``max_iter``: an integer ≥ 1 (not a fraction, not a bool); ``verbose``: a
+    bool. None leaves an option unset. Other options are the solver's own and
+    are checked by the solver.
+    """
+    for key in COMMON:
+        value = options.get(key)
+        if value is None:
+            continue
+        if key == "verbose":
+            if not isinstance(value, (bool, np.bool_)):
+                raise InputError(f"verbose must be True or False, got {value!r}")
+            continue
+        if key == "max_iter":
+            if (isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer))
+                    or value < 1):
+                raise InputError(f"max_iter must be an integer >= 1, got {value!r}")
+            continue
+        number = None
+        if not isinstance(value, (bool, np.bool_, str, bytes)):
+            try:
+                number = float(value)
+            except (TypeError, ValueError):
+                number = None
+        positive = key == "time_limit"
+        if number is None or not math.isfinite(number) or number < 0 or (positive
+                                                                        and number == 0):
+            bound = "> 0" if positive else ">= 0"
+            raise InputError(f"{key} must be a finite number {bound}, got {value!r}")
+
+
 def native_options(solver: str, options: Mapping[str, Any]) -> dict[str, Any]:
     """Translate the common option names for `solver` (lower-case name).
 
@@ -52,6 +89,7 @@ def native_options(solver: str, options: Mapping[str, Any]) -> dict[str, Any]:
     solver has no setting for raises `InputError` (a ValueError), naming it,
     so that a user never believes a tolerance was applied when it was not.
     """
+    check_options(options)
     out = {}
     for key, value in options.items():
         if key not in COMMON:

@@ -321,3 +321,6 @@ def test_model_is_deprecated_for_model_codes():
     assert list(cs.models) == ["frictionless", "hard"]
     with pytest.warns(DeprecationWarning, match="model_codes"):
         assert np.array_equal(cs.model, cs.model_codes)
+    with pytest.warns(DeprecationWarning, match="model_codes"):
+        cs.model = np.array([1, 1], dtype=np.int8)
+    assert np.array_equal(cs.model_codes, [1, 1])

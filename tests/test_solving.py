@@ -144,7 +144,7 @@ def test_task_resistance_survives_a_failing_backend(monkeypatch, kind):
     task = np.vstack([np.eye(6), -np.eye(6)])
     want = metrics.task_resistance(cs, task, cone=8, solver="clarabel").value
     solving.POLAR_POOL.clear()
-    monkeypatch.setattr(solving, "FAST_SETTINGS", {"clarabel": {"max_iter": 0}})  # pool fails
+    monkeypatch.setattr(solving, "FAST_SETTINGS", {"clarabel": {"max_iter": 1}})  # pool fails
     _inject(monkeypatch, kind, {"clarabel"})
     got = metrics.task_resistance(cs, task, cone=8, solver="clarabel").value
     solving.POLAR_POOL.clear()
@@ -173,3 +173,15 @@ def test_when_every_backend_fails_certificate_error_says_what_each_did(monkeypat
         force_closure(examples.sphere_three(0.5))
     for name in order:
         assert f"{name}: raised" in str(info.value)
+
+
+def test_a_requested_backend_that_cannot_take_the_program_is_refused_not_replaced():
+    # HiGHS solves no SOCP: asked for one (exact 3D cones) it must say so, naming the
+    # backends that can, rather than hand the question to another backend silently
+    from closure import equilibrium, examples, force_closure
+
+    grasp = examples.sphere_three(0.5)
+    with pytest.raises(solvers.SolverError, match="cannot solve SOCP"):
+        force_closure(grasp, solver="highs")
+    with pytest.raises(solvers.SolverError, match="cannot solve SOCP"):
+        equilibrium(grasp, np.zeros(6), solver="highs")

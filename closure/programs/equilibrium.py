@@ -93,6 +93,12 @@ def equilibrium_program(W: np.ndarray, basis: ConeBasis, wrench: np.ndarray,
     cones = [Zero(d_w)] + cone_list(basis)
     if m > d_w + N:
         cones.append(NonNeg(m - d_w - N))
+    if E is not None:
+        # a chain's program is solved once, not re-solved on its pattern: store no explicit
+        # zeros of G, and one NonNeg block for the generator, bound and max-normal rows
+        A.eliminate_zeros()
+        if basis.is_polyhedral and len(cones) == 3:
+            cones = [cones[0], NonNeg(cones[1].dim + cones[2].dim)]
     return ConicProgram.from_trusted(q, A, b, cones, P=P)
 
 
