@@ -40,6 +40,7 @@ from .shapes.base import Shape
 from .shapes.distance import distance_to, within
 from .solving import backend_order, check_solver, solve_in_order
 from .tolerances import CERT_TOL, MIN_SCALE, SLACK_TOL
+from .validation import real_number
 
 if TYPE_CHECKING:
     from .shapes import Shape
@@ -52,7 +53,7 @@ def body_indices(body: ArrayLike, k: int, n: int) -> np.ndarray:
     ``body`` is one integer for all contacts or k integers in [0, n).
     """
     body = np.asarray(body)
-    if body.ndim == 0:
+    if body.ndim == 0 and np.issubdtype(body.dtype, np.integer):
         body = np.full(k, int(body))
     if body.shape != (k,) or (body.size and not np.issubdtype(body.dtype, np.integer)):
         raise ValueError(f"body must be an integer or an array of {k} body indices")
@@ -118,15 +119,26 @@ class Chain:
         self.joints = J
         self.n_bodies = J.shape[0] + 1
         m = J.shape[0]
-        act = np.zeros(m, dtype=bool) if actuated is None else np.asarray(actuated, dtype=bool)
-        if act.shape != (m,):
-            raise ValueError(f"actuated must be a boolean array of length {m}, got {act.shape}")
-        limits = np.full(m, np.inf) if torque_limits is None else np.asarray(torque_limits,
-                                                                              dtype=float)
-        if limits.ndim == 0:
-            limits = np.full(m, float(limits))
-        if limits.shape != (m,) or np.isnan(limits).any() or (limits < 0).any():
-            raise ValueError(f"torque_limits must be a number or {m} numbers >= 0")
+        act = np.zeros(m, dtype=bool) if actuated is None else np.asarray(actuated)
+        if act.shape != (m,) or act.dtype != bool:
+            raise ValueError(f"actuated must be a boolean array of length {m}, got "
+                             f"{act.dtype} of shape {act.shape}")
+        limits = np.full(m, np.inf)
+        if torque_limits is not None:
+            raw = np.asarray(torque_limits)
+            if raw.dtype.kind not in "iuf":
+                raise ValueError(f"torque_limits must be a number or {m} numbers >= 0, got "
+                                 f"dtype {raw.dtype}")
+            limits = np.full(m, float(raw)) if raw.ndim == 0 else raw.astype(float)
+            if limits.shape != (m,) or np.isnan(limits).any() or (limits < 0).any():
+                raise ValueError(f"torque_limits must be a number or {m} numbers >= 0")
+            if not act.any():
+                raise ValueError("torque_limits needs an actuated joint (actuated=...): "
+                                 "passive joints carry no torque")
+            if raw.ndim and np.isfinite(limits[~act]).any():
+                raise ValueError("torque_limits: a finite limit on a passive joint "
+                                 f"({int(np.flatnonzero(~act & np.isfinite(limits))[0])}) "
+                                 "means nothing; give inf there or actuate the joint")
         self.actuated, self.torque_limits = act, limits
         self.bodies = None
         if bodies is not None:
@@ -234,6 +246,7 @@ class Chain:
         """
         if self.bodies is None:
             raise ValueError("sample_boundary needs the chain's bodies")
+        clearance = real_number(clearance, "clearance", 0.0)
         sets, labels = [], []
         for b, shape in enumerate(self.bodies):
             C = shape.sample_boundary(n=n, spacing=spacing, friction=friction, model=model,

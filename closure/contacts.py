@@ -19,6 +19,8 @@ from collections.abc import Iterable
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .tolerances import MAX_FRICTION
+
 FRICTIONLESS, HARD, SOFT = 0, 1, 2
 MODEL_NAMES = ("frictionless", "hard", "soft")
 _MODEL_CODES = {name: code for code, name in enumerate(MODEL_NAMES)}
@@ -33,11 +35,23 @@ def cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-def _float_array(value, name):
+def _real(value, name, expected):
+    """``value`` as a new C-ordered float array; ValueError unless it holds real numbers.
+
+    Complex numbers, strings, booleans and objects are refused rather than
+    converted (numpy would drop an imaginary part or parse a string).
+    """
     try:
-        return np.array(value, dtype=float, order="C")
+        raw = np.asarray(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a (k, 2) or (k, 3) array of numbers") from None
+        raise ValueError(f"{name} must be {expected}") from None
+    if raw.dtype.kind not in "iuf":
+        raise ValueError(f"{name} must be {expected} (real numbers), got dtype {raw.dtype}")
+    return np.array(raw, dtype=float, order="C")
+
+
+def _float_array(value, name):
+    return _real(value, name, "a (k, 2) or (k, 3) array of numbers")
 
 
 def row_norms(X: np.ndarray) -> np.ndarray:
@@ -87,10 +101,7 @@ def check_reference(center: ArrayLike | None, scale: float | None,
 
 
 def _per_contact(value, k, name):
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number or an array of {k} numbers") from None
+    arr = _real(value, name, f"a number or an array of {k} numbers")
     if arr.ndim == 0:
         arr = np.full(k, float(arr))
     if arr.shape != (k,):
@@ -128,6 +139,11 @@ def _models(model, friction, torsion, k, dim):
     if dim == 2 and (codes == SOFT).any():
         raise ValueError("model 'soft' needs 3D contacts: a planar contact has no torsion "
                          "about its normal")
+    plain = np.flatnonzero((codes != SOFT) & (torsion > 0))
+    if plain.size:
+        raise ValueError(f"torsion must be 0 for hard and frictionless contacts (only soft "
+                         f"ones carry a torsional moment); contact {int(plain[0])} has "
+                         f"torsion {float(torsion[plain[0]]):g}")
     return codes
 
 
@@ -210,6 +226,10 @@ class ContactSet:
                              "has zero length")
         k, dim = points.shape
         friction = _per_contact(friction, k, "friction")
+        if (friction > MAX_FRICTION).any():
+            raise ValueError(f"friction must be at most {MAX_FRICTION:g} (beyond it a cone's "
+                             f"edges are numerically its tangent alone), got "
+                             f"{float(friction.max()):g}")
         torsion = _per_contact(torsion, k, "torsion")
         self.points = points
         self.normals = normals / lengths[:, None]
@@ -305,17 +325,25 @@ class ContactSet:
                     ) -> ContactSet:
         """The contacts moved rigidly: p ↦ R p + t, n ↦ R n (and c ↦ R c + t).
 
-        ``rotation`` R is a (d, d) rotation matrix (orthogonality is not
-        checked: the normals are not renormalised); ``translation`` t defaults
-        to 0. The scale is kept. Exact cones, frictionless contacts and planar
-        grasps give the same answers after the move; polyhedral cones in 3D
+        ``rotation`` R is a (d, d) orthogonal matrix (checked to 1e-9, so the
+        normals stay unit); ``translation`` t defaults to 0. The scale is
+        kept. Exact cones, frictionless contacts and planar grasps give the
+        same answers after the move; polyhedral cones in 3D
         may give slightly different values (docs/conventions.md, "Friction
         cones").
         """
-        R = np.asarray(rotation, dtype=float)
-        if R.shape != (self.dim, self.dim):
-            raise ValueError(f"rotation must be a ({self.dim}, {self.dim}) matrix, got {R.shape}")
-        t = np.zeros(self.dim) if translation is None else np.asarray(translation, dtype=float)
+        d = self.dim
+        R = _real(rotation, "rotation", f"a ({d}, {d}) rotation matrix")
+        if R.shape != (d, d) or not np.isfinite(R).all():
+            raise ValueError(f"rotation must be a finite ({d}, {d}) matrix, got shape {R.shape}")
+        if np.abs(R.T @ R - np.eye(d)).max() > 1e-9:
+            raise ValueError("rotation must be orthogonal (RᵀR = I to 1e-9): a rigid motion "
+                             "keeps the normals unit and the cones undistorted")
+        t = np.zeros(d) if translation is None else _real(translation, "translation",
+                                                           f"a point of shape ({d},)")
+        if t.shape != (d,) or not np.isfinite(t).all():
+            raise ValueError(f"translation must be a finite point of shape ({d},), "
+                             f"got shape {t.shape}")
         center = None if self.center is None else R @ self.center + t
         return ContactSet._from_arrays(self.points @ R.T + t, self.normals @ R.T, self.friction,
                                        self.torsion, self.model_codes, center, self.scale)

@@ -51,6 +51,15 @@ METHODS = ("greedy", "sparse", "milp")
 
 def _candidates(shape_or_candidates, n, spacing, friction, model, torsion, seed, where):
     if isinstance(shape_or_candidates, ContactSet):
+        given = {name: value for name, value in (
+            ("n", n), ("spacing", spacing), ("seed", seed), ("where", where)) if value is not None}
+        given.update({name: value for name, value, default in (
+            ("friction", friction, 0.0), ("model", model, "auto"), ("torsion", torsion, 0.0))
+            if not (isinstance(value, str) and value == default
+                    or not isinstance(value, str) and np.ndim(value) == 0 and value == default)})
+        if given:
+            raise ValueError(f"{', '.join(sorted(given))}: sampling arguments apply to a shape; "
+                             "with a ContactSet of candidates they would be ignored")
         return shape_or_candidates
     sample = getattr(shape_or_candidates, "sample_boundary", None)
     if sample is None:
@@ -183,6 +192,9 @@ def prune_redundant(candidates: ContactSet, indices: ArrayLike | None = None,
 
 def _prune(system, indices, tol, order=None):
     keep = list(np.arange(len(system.candidates)) if indices is None else np.asarray(indices))
+    if order is not None and sorted(np.asarray(order).tolist()) != sorted(
+            np.asarray(keep).tolist()):
+        raise ValueError("order must list each of the indices being pruned exactly once")
     tests = 0
     for i in list(keep if order is None else order):
         trial = [j for j in keep if j != i]
@@ -309,6 +321,9 @@ def check_synthesis_arguments(candidates: ContactSet, method: str, margin: float
             raise ValueError("max_fingers applies to method='milp' only (greedy and sparse "
                              "return what they find; check len(result))")
     if time_limit is not None:
+        if method != "milp":
+            raise ValueError("time_limit applies to method='milp' only (greedy and sparse "
+                             "run to the end)")
         time_limit = _number(time_limit, "time_limit")
         if not time_limit > 0:
             raise ValueError(f"time_limit must be a number of seconds > 0, got {time_limit!r}")

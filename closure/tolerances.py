@@ -46,5 +46,10 @@ FLAT_TOL = 1e-10
 #: falls back to 1; 0, so that the answers do not depend on the units of the points
 MIN_SCALE = 0.0
 
+#: the largest friction coefficient a contact may have: beyond it the edges n ± μt are, to
+#: double precision, the tangent alone (their normal part 1 falls below the relative
+#: precision of the rank test and of the solvers), and the answers would be noise
+MAX_FRICTION = 1e6
+
 __all__ = ["RANK_TOL", "GRAM_SCREEN", "CERT_TOL", "MARGIN_CHECK", "RESIDUAL_TOL", "SLACK_TOL",
-           "DIRECTION_TOL", "ZERO_TOL", "FLAT_TOL", "MIN_SCALE"]
+           "DIRECTION_TOL", "ZERO_TOL", "FLAT_TOL", "MIN_SCALE", "MAX_FRICTION"]

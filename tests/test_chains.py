@@ -401,3 +401,25 @@ def test_closure_tolerance_is_validated_like_force_closure():
         force_closure(grasp, tol=-1.0)
     with pytest.raises(ValueError, match="tol"):
         chain_force_closure(chain, grasp, TWO_CLOSED[1], tol=-1.0)
+
+
+def test_chain_arguments_that_used_to_be_accepted_silently():
+    # a fractional body index was truncated, actuated=[2] read as True, a torque limit with
+    # no actuated joint (or on a passive one) ignored, a negative clearance kept everything
+    base = shapes.polygon([[-2, -0.5], [0, -0.5], [0, 0.5], [-2, 0.5]])
+    link = shapes.polygon([[0, -0.4], [2, -0.4], [2, 0.4], [0, 0.4]])
+    chain = Chain([[0, 0]], bodies=[base, link])
+    cands, body = chain.sample_boundary(n=20)
+    with pytest.raises(ValueError, match="body"):
+        chain_force_closure(chain, cands, 0.5)
+    with pytest.raises(ValueError, match="actuated"):
+        Chain([[0, 0]], actuated=[2])
+    with pytest.raises(ValueError, match="torque_limits needs an actuated joint"):
+        Chain([[0, 0]], torque_limits=1.0)
+    with pytest.raises(ValueError, match="passive joint"):
+        Chain([[0, 0], [1, 0]], actuated=[True, False], torque_limits=[1.0, 2.0])
+    for bad in (-0.1, np.nan):
+        with pytest.raises(ValueError, match="clearance"):
+            chain.sample_boundary(n=20, clearance=bad)
+    ok = Chain([[0, 0], [1, 0]], actuated=[True, False], torque_limits=[1.0, np.inf])
+    assert ok.torque_limits[0] == 1.0

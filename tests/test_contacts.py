@@ -324,3 +324,43 @@ def test_model_is_deprecated_for_model_codes():
     with pytest.warns(DeprecationWarning, match="model_codes"):
         cs.model = np.array([1, 1], dtype=np.int8)
     assert np.array_equal(cs.model_codes, [1, 1])
+
+
+def test_friction_beyond_the_bound_is_refused_up_front_and_large_friction_is_answered():
+    # μ = 1e12 used to end in a CertificateError from the rank test in the plane; it is
+    # refused with the bound, and μ at the bound is still decided: two antipodal fingers
+    # squeezing a square close it with margin 1/4 for any μ > 0 (the README's example)
+    from closure import force_closure
+    from closure.tolerances import MAX_FRICTION
+
+    with pytest.raises(ValueError, match=r"friction must be at most 1e\+06"):
+        ContactSet([[-1, 0], [1, 0]], [[1, 0], [-1, 0]], friction=1e12)
+    square = ContactSet([[-1, 0], [1, 0]], [[1, 0], [-1, 0]], friction=MAX_FRICTION)
+    res = force_closure(square)
+    assert res.closed and res.margin == pytest.approx(0.25, rel=1e-9)
+
+
+@pytest.mark.parametrize("make, name", [
+    (lambda: ContactSet([[0, 0]], [[1j, 0]]), "normals"),                 # complex
+    (lambda: ContactSet([["0", "0"]], [[1, 0]]), "points"),               # strings
+    (lambda: ContactSet([[0, 0]], [[1, 0]], friction="0.5"), "friction"),
+    (lambda: ContactSet([[0, 0]], [[1, 0]], friction=True), "friction"),
+    (lambda: ContactSet([[0, 0, 0]], [[1, 0, 0]], friction=0.5, model="hard", torsion=0.1),
+     "torsion"),
+])
+def test_inputs_that_used_to_be_converted_silently_are_refused(make, name):
+    with pytest.raises(ValueError, match=name):
+        make()
+
+
+def test_transformed_takes_only_rigid_motions():
+    cs = ContactSet([[1, 0], [-1, 0]], [[-1, 0], [1, 0]], friction=0.5)
+    quarter = np.array([[0.0, -1.0], [1.0, 0.0]])           # rotation by 90°: orthogonal
+    moved = cs.transformed(quarter, [1.0, 2.0])
+    assert np.allclose(moved.points, [[1.0, 3.0], [1.0, 1.0]])
+    for bad, name in ((2 * quarter, "orthogonal"), (np.full((2, 2), np.nan), "finite"),
+                      (np.eye(3), "rotation")):
+        with pytest.raises(ValueError, match=name):
+            cs.transformed(bad)
+    with pytest.raises(ValueError, match="translation"):
+        cs.transformed(quarter, [np.inf, 0.0])

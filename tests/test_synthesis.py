@@ -366,3 +366,16 @@ def test_synthesis_counts_say_what_they_count_and_iterations_is_deprecated():
         assert greedy.iterations == greedy.solves
     with pytest.warns(DeprecationWarning):
         assert sparse.iterations == sparse.rounds
+
+
+def test_arguments_a_method_would_ignore_are_refused():
+    cands = shapes.polygon([[0, 0], [3, 0], [3, 2], [0, 2]]).sample_boundary(n=40)
+    with pytest.raises(ValueError, match="n: sampling arguments apply to a shape"):
+        exists_closure(cands, n=100)
+    with pytest.raises(ValueError, match="friction"):
+        exists_closure(cands, friction=0.5)
+    with pytest.raises(ValueError, match="time_limit applies to method='milp' only"):
+        synthesize(cands, method="greedy", time_limit=5)
+    with pytest.raises(ValueError, match="order must list each of the indices"):
+        prune_redundant(cands, indices=[0, 1, 2], order=[0, 1])
+    assert exists_closure(cands).exists          # the defaults are not "given"
