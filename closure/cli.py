@@ -14,6 +14,12 @@ def _demo(args: argparse.Namespace) -> int:
     from .analysis import force_closure
     from .examples import catalog
 
+    if args.solver is not None:
+        try:
+            solvers.get_backend(args.solver)
+        except solvers.SolverError as exc:
+            print(f"closure demo: --solver: {exc}", file=sys.stderr)
+            return 2
     rows = []
     for name, contacts, cone in catalog():
         try:
@@ -69,7 +75,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     backends = sub.add_parser("backends", help="list installed solver backends")
     backends.set_defaults(func=_backends)
     args = parser.parse_args(argv)
-    return args.func(args)
+    return args.func(args)  # 0, or 2 for a bad argument (argparse's own status for usage)
 
 
 if __name__ == "__main__":

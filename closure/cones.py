@@ -26,6 +26,7 @@ from functools import lru_cache
 import numpy as np
 
 from .contacts import FRICTIONLESS, SOFT, ContactSet
+from .tolerances import MAX_CONE_EDGES
 
 
 def check_cone(cone: str | int) -> str | int:
@@ -42,6 +43,9 @@ def check_cone(cone: str | int) -> str | int:
         raise ValueError(f"cone must be 'exact' or a number of edges >= 3, got {cone!r}")
     if cone < 3:
         raise ValueError(f"cone must have at least 3 edges, got {cone}")
+    if cone > MAX_CONE_EDGES:
+        raise ValueError(f"cone must have at most {MAX_CONE_EDGES} edges (the memory budget "
+                         f"of closure.tolerances.MAX_CONE_EDGES), got {cone}")
     return int(cone)
 
 

@@ -51,5 +51,14 @@ MIN_SCALE = 0.0
 #: precision of the rank test and of the solvers), and the answers would be noise
 MAX_FRICTION = 1e6
 
+#: memory budget: the most edges a polyhedral cone may have (the LPs, hulls and batches
+#: allocate k·m columns of d_w numbers; m = 10**6 aborted the process before)
+MAX_CONE_EDGES = 4096
+
+#: memory budget: the most boundary samples one `sample_boundary` call may draw (given as
+#: n, or estimated from a spacing and the shape's size)
+MAX_SAMPLES = 10_000_000
+
 __all__ = ["RANK_TOL", "GRAM_SCREEN", "CERT_TOL", "MARGIN_CHECK", "RESIDUAL_TOL", "SLACK_TOL",
-           "DIRECTION_TOL", "ZERO_TOL", "FLAT_TOL", "MIN_SCALE", "MAX_FRICTION"]
+           "DIRECTION_TOL", "ZERO_TOL", "FLAT_TOL", "MIN_SCALE", "MAX_FRICTION", "MAX_CONE_EDGES",
+           "MAX_SAMPLES"]

@@ -108,3 +108,12 @@ def test_module_runs_as_a_script():
                           cwd=ROOT, env=env, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert "sphere, 3 hard mu=0.5 (SOCP)" in proc.stdout
+
+
+def test_demo_with_an_unknown_solver_exits_2_and_lists_the_installed_backends():
+    # a typo must not print a table of "n/a" rows with status 0
+    out = subprocess.run([sys.executable, "-m", "closure.cli", "demo", "--solver", "nope"],
+                         capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert out.returncode == 2
+    assert "--solver" in out.stderr and "installed" in out.stderr and "clarabel" in out.stderr
+    assert out.stdout == ""

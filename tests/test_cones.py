@@ -203,3 +203,13 @@ def test_block_wrenches_match_the_generic_formula(cone):
     expected = wrenches(cs.points[basis.owner], basis.forces, c, rho)
     assert W.shape == expected.shape == (6, basis.size)
     assert np.allclose(W, expected, atol=1e-14)
+
+
+def test_a_cone_beyond_the_memory_budget_is_refused_before_allocating():
+    # cone=10**6 used to abort the whole process; the bound is the documented budget
+    from closure import examples, force_closure
+    from closure.tolerances import MAX_CONE_EDGES
+
+    assert check_cone(MAX_CONE_EDGES) == MAX_CONE_EDGES
+    with pytest.raises(ValueError, match=f"at most {MAX_CONE_EDGES} edges"):
+        force_closure(examples.sphere_three(0.5), cone=10**6)

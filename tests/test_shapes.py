@@ -131,3 +131,15 @@ def test_input_checks():
     assert not f.flags.writeable and src.flags.writeable and f.tolist() == [1.0, 2.0]
     src[0] = 5.0
     assert f[0] == 1.0  # a copy
+
+
+def test_sampling_beyond_the_memory_budget_is_refused_before_allocating():
+    # n = 10**9 samples, or a spacing of 1e-9 on a unit disc (about 2π·10⁹ samples)
+    from closure.tolerances import MAX_SAMPLES
+
+    disc = shapes.disc(1.0)
+    with pytest.raises(ValueError, match=f"n must be at most {MAX_SAMPLES}"):
+        disc.sample_boundary(n=10**9)
+    with pytest.raises(ValueError, match="spacing 1e-09 would draw about 6.28e"):
+        disc.sample_boundary(spacing=1e-9)
+    assert len(disc.sample_boundary(spacing=0.1)) > 0

@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..contacts import ContactSet
+from ..tolerances import MAX_SAMPLES
 
 _DEFAULT_MARGIN = 1e-3
 
@@ -145,8 +146,19 @@ class Shape:
             if isinstance(n, bool) or not isinstance(n, numbers.Integral) or n < 1:
                 raise ValueError(f"n must be an integer >= 1, got {n!r}")
             n = int(n)
+            if n > MAX_SAMPLES:
+                raise ValueError(f"n must be at most {MAX_SAMPLES} (the memory budget of "
+                                 f"closure.tolerances.MAX_SAMPLES), got {n}")
         if spacing is not None:
             spacing = positive_float(spacing, "spacing")
+            # a boundary within the ball of radius `size`: about 2π·size/spacing samples in
+            # the plane and 4π·size²/spacing² in space (convex shapes; an estimate otherwise)
+            ratio = self.size / spacing
+            estimate = 2 * np.pi * ratio if self.dim == 2 else 4 * np.pi * ratio ** 2
+            if estimate > MAX_SAMPLES:
+                raise ValueError(f"spacing {spacing:g} would draw about {estimate:.3g} samples, "
+                                 f"more than the {MAX_SAMPLES} of "
+                                 "closure.tolerances.MAX_SAMPLES; give a larger spacing")
         try:
             margin = float(margin)
         except (TypeError, ValueError):
