@@ -43,7 +43,7 @@ from .solving import (
     take,
 )
 from .tolerances import CERT_TOL, MARGIN_CHECK
-from .validation import real_number
+from .validation import real_array, real_number
 from .wrenches import grasp_arrays
 
 
@@ -359,7 +359,7 @@ def equilibrium(contacts: ContactSet, wrench: ArrayLike, cone: str | int = "exac
     cone, g = setup(contacts, cone, center, scale)
     basis, W, c, rho = g.basis, g.W, g.center, g.scale
     d_w, N = W.shape
-    w = np.asarray(wrench, dtype=float)
+    w = real_array(wrench, "wrench", f"an array of shape ({d_w},)")
     if w.shape != (d_w,) or not np.isfinite(w).all():
         raise ValueError(f"wrench must be a finite array of shape ({d_w},), got {np.shape(wrench)}")
     w_scaled = w.copy()

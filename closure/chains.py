@@ -40,7 +40,7 @@ from .shapes.base import Shape
 from .shapes.distance import distance_to, within
 from .solving import backend_order, check_solver, solve_in_order
 from .tolerances import CERT_TOL, MIN_SCALE, SLACK_TOL
-from .validation import real_number
+from .validation import real_array, real_number
 
 if TYPE_CHECKING:
     from .shapes import Shape
@@ -331,7 +331,7 @@ def chain_equilibrium(chain: Chain, contacts: ContactSet, body: ArrayLike, load:
     check_solver(solver, options)
     G, basis = chain.generalized_basis(contacts, body)
     d, N = G.shape
-    g = np.asarray(load, dtype=float)
+    g = real_array(load, "load", f"an array of shape ({d},)")
     if g.shape != (d,) or not np.isfinite(g).all():
         raise ValueError(f"load must be a finite array of shape ({d},), got {np.shape(load)}")
     g_scaled = g.copy()

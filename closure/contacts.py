@@ -290,9 +290,18 @@ class ContactSet:
         return self.points.shape[0]
 
     def __getitem__(self, index: int | slice | ArrayLike) -> ContactSet:
-        if isinstance(index, (int, np.integer)):
+        if isinstance(index, (int, np.integer)) and not isinstance(index, (bool, np.bool_)):
             index = [index]
-        idx = np.arange(len(self))[index]
+        elif isinstance(index, (str, bytes, float, complex, bool, np.bool_, np.floating)):
+            raise ValueError(f"index must be an int, a slice, an array of ints or a boolean "
+                             f"mask of length {len(self)}, got {index!r}")
+        try:
+            idx = np.arange(len(self))[index]
+        except IndexError as exc:   # out of range: IndexError, as for any sequence
+            raise IndexError(f"index out of range for {len(self)} contacts ({exc})") from None
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"index must be an int, a slice, an array of ints or a boolean "
+                             f"mask of length {len(self)} ({exc})") from None
         return ContactSet._from_arrays(self.points[idx], self.normals[idx], self.friction[idx],
                                        self.torsion[idx], self.model_codes[idx], self.center,
                                        self.scale)

@@ -19,6 +19,7 @@ from .cones import check_cone
 from .contacts import ContactSet
 from .programs import chain_margin_program, equilibrium_program, margin_program
 from .synthesis import BodyCandidates, candidates_milp, check_synthesis_arguments
+from .validation import real_array
 
 
 def force_closure_program(contacts: ContactSet, cone: str | int = "exact",
@@ -46,7 +47,7 @@ def equilibrium_program_for(contacts: ContactSet, wrench: ArrayLike,
     _, g = setup(contacts, cone, center, scale)
     basis, W, rho = g.basis, g.W, g.scale
     d_w = W.shape[0]
-    w = np.asarray(wrench, dtype=float)
+    w = real_array(wrench, "wrench", f"an array of shape ({d_w},)")
     if w.shape != (d_w,) or not np.isfinite(w).all():
         raise ValueError(f"wrench must be a finite array of shape ({d_w},), got {np.shape(wrench)}")
     w = w.copy()

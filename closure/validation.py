@@ -31,4 +31,21 @@ def real_number(value, name: str, minimum: float | None = None, strict: bool = F
     return number
 
 
-__all__ = ["real_number"]
+def real_array(value, name: str, expected: str) -> np.ndarray:
+    """``value`` as a new float array; ValueError naming ``name`` unless it holds real numbers.
+
+    Strings, booleans, complex numbers and ragged or object input are refused
+    rather than converted (numpy would parse a string or drop an imaginary
+    part), with ``expected`` saying what was wanted. Shape and finiteness are
+    the caller's to check.
+    """
+    try:
+        raw = np.asarray(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be {expected}") from None
+    if raw.dtype.kind not in "iuf":
+        raise ValueError(f"{name} must be {expected} of real numbers, got dtype {raw.dtype}")
+    return np.array(raw, dtype=float)
+
+
+__all__ = ["real_number", "real_array"]

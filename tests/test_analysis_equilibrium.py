@@ -241,3 +241,10 @@ def test_equilibrium_scales_with_the_load(objective, size):
     np.testing.assert_allclose(res.forces, [[size, 0.5 * size], [-size, 0.5 * size]],
                                rtol=1e-6, atol=1e-6 * size)
     assert res.residual <= 1e-6 * size
+
+
+@pytest.mark.parametrize("wrench", ["abc", [1j, 0, 0], [True, False, False], [[1], [2, 3]]])
+def test_a_load_that_is_not_real_numbers_is_refused_naming_it(wrench):
+    grasp = ContactSet([[-1, 0], [1, 0]], [[1, 0], [-1, 0]], friction=0.5)
+    with pytest.raises(ValueError, match="wrench must be"):
+        equilibrium(grasp, wrench)

@@ -364,3 +364,12 @@ def test_transformed_takes_only_rigid_motions():
             cs.transformed(bad)
     with pytest.raises(ValueError, match="translation"):
         cs.transformed(quarter, [np.inf, 0.0])
+
+
+def test_bad_indices_get_our_own_messages_and_iteration_still_ends():
+    cs = ContactSet([[0, 0], [1, 0]], [[1, 0], [-1, 0]])
+    with pytest.raises(IndexError, match="out of range for 2 contacts"):
+        cs[5]
+    with pytest.raises(ValueError, match="index must be"):
+        cs["a"]
+    assert len(list(cs)) == 2 and len(cs[[True, False]]) == 1

@@ -143,3 +143,9 @@ def test_sampling_beyond_the_memory_budget_is_refused_before_allocating():
     with pytest.raises(ValueError, match="spacing 1e-09 would draw about 6.28e"):
         disc.sample_boundary(spacing=1e-9)
     assert len(disc.sample_boundary(spacing=0.1)) > 0
+
+
+@pytest.mark.parametrize("seed", [-1, "x", 1.5])
+def test_a_bad_seed_is_a_value_error_naming_it(seed):
+    with pytest.raises(ValueError, match="seed must be"):
+        shapes.disc(1.0).sample_boundary(n=5, seed=seed)

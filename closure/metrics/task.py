@@ -18,15 +18,13 @@ from ..programs import gauge_program, polar_program, polar_structure, polar_valu
 from ..rank import singular_values
 from ..solving import POLAR_POOL, backend_order, solve_in_order, take
 from ..tolerances import CERT_TOL, RESIDUAL_TOL, SLACK_TOL, ZERO_TOL
+from ..validation import real_array
 from .base import MetricContext, Score
 from .hull import convex_hull
 
 
 def _task_matrix(task_vertices, d_w):
-    try:
-        T = np.array(task_vertices, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"task_vertices must be an (n, {d_w}) array of wrenches") from None
+    T = real_array(task_vertices, "task_vertices", f"an (n, {d_w}) array of wrenches")
     if T.ndim != 2 or T.shape[1] != d_w or T.shape[0] < 1:
         raise ValueError(f"task_vertices must be an (n, {d_w}) array of wrenches (force, torque "
                          f"about the center), got shape {T.shape}")

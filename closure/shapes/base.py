@@ -166,7 +166,11 @@ class Shape:
         if not 0.0 < margin < 0.25:
             raise ValueError(f"margin must be a number with 0 < margin < 0.25, got {margin!r}")
         parts, predicate = self._parse_where(where)
-        rng = None if seed is None else np.random.default_rng(seed)
+        try:
+            rng = None if seed is None else np.random.default_rng(seed)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"seed must be None, a non-negative integer or a numpy Generator "
+                             f"({exc})") from None
         points, normals, labels = self._sample(n, spacing, parts, rng, margin)
         if predicate is not None:
             mask = np.asarray(predicate(points))
