@@ -292,9 +292,15 @@ def _check_picklable(evaluate, call):
 def _check_metric_names(call):
     """The metric names of the call, checked by `closure.metrics.metric_names` before any
     work is sent (unknown names, or a metric without its input such as task_resistance
-    without task_vertices, are a ValueError)."""
+    without task_vertices, are a ValueError), with the cone and the solver name: once per
+    call, not once per row."""
+    from ..cones import check_cone
     from ..metrics import metric_names
+    from ..solving import check_solver
 
+    if "cone" in call:
+        check_cone(call["cone"])
+    check_solver(call.get("solver"))
     return tuple(metric_names(call.get("metrics"), call.get("task_vertices"), call.get("wrench")))
 
 
