@@ -353,7 +353,7 @@ def equilibrium(contacts: ContactSet, wrench: ArrayLike, cone: str | int = "exac
         Forces re-checked in numpy, or, when no forces exist, a certificate
         u (Wᵢᵀu ∈ Kᵢ*, uᵀw > 0).
     """
-    if objective not in OBJECTIVES:
+    if not isinstance(objective, str) or objective not in OBJECTIVES:
         raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
     check_solver(solver, options)
     cone, g = setup(contacts, cone, center, scale)

@@ -119,13 +119,19 @@ class Chain:
         self.joints = J
         self.n_bodies = J.shape[0] + 1
         m = J.shape[0]
-        act = np.zeros(m, dtype=bool) if actuated is None else np.asarray(actuated)
+        try:
+            act = np.zeros(m, dtype=bool) if actuated is None else np.asarray(actuated)
+        except ValueError:
+            raise ValueError(f"actuated must be a boolean array of length {m}") from None
         if act.shape != (m,) or act.dtype != bool:
             raise ValueError(f"actuated must be a boolean array of length {m}, got "
                              f"{act.dtype} of shape {act.shape}")
         limits = np.full(m, np.inf)
         if torque_limits is not None:
-            raw = np.asarray(torque_limits)
+            try:
+                raw = np.asarray(torque_limits)
+            except ValueError:
+                raise ValueError(f"torque_limits must be a number or {m} numbers >= 0") from None
             if raw.dtype.kind not in "iuf":
                 raise ValueError(f"torque_limits must be a number or {m} numbers >= 0, got "
                                  f"dtype {raw.dtype}")
@@ -325,7 +331,7 @@ def chain_equilibrium(chain: Chain, contacts: ContactSet, body: ArrayLike, load:
     """
     if not isinstance(chain, Chain):
         raise ValueError(f"chain must be a Chain, got {type(chain).__name__}")
-    if objective not in OBJECTIVES:
+    if not isinstance(objective, str) or objective not in OBJECTIVES:
         raise ValueError(f"objective must be 'feasible', 'max_normal' or 'sum_squares', "
                          f"got {objective!r}")
     check_solver(solver, options)

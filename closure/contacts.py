@@ -76,15 +76,9 @@ def check_reference(center: ArrayLike | None, scale: float | None,
     compiled kernel; docs/conventions.md, "Wrenches".
     """
     if center is not None:
-        try:
-            c = np.array(center, dtype=float)
-        except (TypeError, ValueError):
-            c = np.full(dim + 1, np.nan)
+        c = _real(center, "center", f"a finite point of shape ({dim},)")
         if c.shape != (dim,) or not np.isfinite(c).all():
-            raise ValueError(f"center must be a finite point of shape ({dim},), "
-                             f"got {center!r}" if c.ndim == 0 else
-                             f"center must be a finite point of shape ({dim},), "
-                             f"got shape {np.shape(center)}")
+            raise ValueError(f"center must be a finite point of shape ({dim},), got {center!r}")
         c.flags.writeable = False
         center = c
     if scale is not None:

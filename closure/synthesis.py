@@ -25,7 +25,7 @@ from numpy.typing import ArrayLike
 
 import solvers
 
-from .analysis import force_closure
+from .analysis import check_tol, force_closure
 from .cones import ConeBasis, check_cone, cone_basis
 from .contacts import FRICTIONLESS, SOFT, ContactSet
 from .errors import SynthesisError
@@ -187,7 +187,8 @@ def prune_redundant(candidates: ContactSet, indices: ArrayLike | None = None,
     -------
     (indices, tests) : the kept candidates and the number of closure tests.
     """
-    return _prune(BodyCandidates(candidates, check_cone(cone), solver), indices, tol, order)
+    return _prune(BodyCandidates(candidates, check_cone(cone), solver), indices, check_tol(tol),
+                  order)
 
 
 def _prune(system, indices, tol, order=None):
@@ -308,7 +309,7 @@ def check_synthesis_arguments(candidates: ContactSet, method: str, margin: float
     """
     if not isinstance(candidates, ContactSet):
         raise ValueError(f"candidates must be a ContactSet, got {type(candidates).__name__}")
-    if method not in METHODS:
+    if not isinstance(method, str) or method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     margin = _number(margin, "margin")
     if not np.isfinite(margin) or margin < MIN_MARGIN:
@@ -389,6 +390,7 @@ def run_synthesis(system: BodyCandidates | ChainCandidates, method: str, margin:
     are tested first (tol at most 1e-9, as in `exists_closure`); when they do
     not close, the result has no fingers and their certificate.
     """
+    tol = check_tol(tol)
     candidates = system.candidates
     everything = system.closure(None, min(tol, 1e-9))
     if not everything.closed:

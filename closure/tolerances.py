@@ -46,6 +46,11 @@ FLAT_TOL = 1e-10
 #: falls back to 1; 0, so that the answers do not depend on the units of the points
 MIN_SCALE = 0.0
 
+#: a given torque scale ρ must lie within this factor of the contacts' largest distance
+#: from the reference point: beyond it the torque rows (p − c) × f / ρ of W are so much
+#: larger or smaller than the force rows that the rank test decides on rounding errors
+MAX_LEVER = 1e6
+
 #: the largest friction coefficient a contact may have: beyond it the edges n ± μt are, to
 #: double precision, the tangent alone (their normal part 1 falls below the relative
 #: precision of the rank test and of the solvers), and the answers would be noise
@@ -61,4 +66,4 @@ MAX_SAMPLES = 10_000_000
 
 __all__ = ["RANK_TOL", "GRAM_SCREEN", "CERT_TOL", "MARGIN_CHECK", "RESIDUAL_TOL", "SLACK_TOL",
            "DIRECTION_TOL", "ZERO_TOL", "FLAT_TOL", "MIN_SCALE", "MAX_FRICTION", "MAX_CONE_EDGES",
-           "MAX_SAMPLES"]
+           "MAX_SAMPLES", "MAX_LEVER"]

@@ -21,7 +21,7 @@ from . import kernels
 from .cones import ConeBasis, check_cone, cone_basis
 from .contacts import FRICTIONLESS, SOFT, ContactSet, check_reference, cross3, row_norms
 from .grasp_arrays import GraspArrays
-from .tolerances import MIN_SCALE
+from .tolerances import MAX_LEVER, MIN_SCALE
 
 
 class WrenchMatrix(NamedTuple):
@@ -70,6 +70,12 @@ def reference(contacts: ContactSet, center: ArrayLike | None = None,
         rho = r if r > MIN_SCALE else 1.0
     else:
         rho = scale
+        extent = float(np.abs(points - c).max()) if k else 0.0
+        if extent > 0.0 and not extent / MAX_LEVER <= rho <= extent * MAX_LEVER:
+            raise ValueError(f"scale must lie within a factor {MAX_LEVER:g} of the contacts' "
+                             f"distance from the reference point ({extent:.3g}): beyond it the "
+                             f"torque rows (p − c) × f / ρ swamp or vanish beside the force "
+                             f"rows and the rank test cannot tell; got {rho:g}")
     return c, rho
 
 

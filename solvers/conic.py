@@ -95,6 +95,12 @@ def dense_vector(value: ArrayLike, name: str, size: int | None = None) -> np.nda
         of another length, or not finite.
     """
     try:
+        complex_values = np.iscomplexobj(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} must be a 1-D array of numbers") from None
+    if complex_values:
+        raise InputError(f"{name} must be a 1-D array of real numbers, got complex values")
+    try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
         raise InputError(f"{name} must be a 1-D array of numbers") from None
@@ -107,13 +113,19 @@ def dense_vector(value: ArrayLike, name: str, size: int | None = None) -> np.nda
     return arr
 
 
-def _sparse_matrix(value, name, shape=None):
+def _sparse_matrix(value, name, shape=None, why=""):
+    try:
+        complex_values = np.iscomplexobj(value.data if sp.issparse(value) else value)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} must be a 2-D array or sparse matrix of numbers") from None
+    if complex_values:
+        raise InputError(f"{name} must hold real numbers, got complex values")
     try:
         mat = sp.csc_matrix(value, dtype=float)
     except (TypeError, ValueError) as exc:
         raise InputError(f"{name} must be a 2-D array or sparse matrix: {exc}") from None
     if shape is not None and mat.shape != shape:
-        raise InputError(f"{name} must have shape {shape}, got {mat.shape}")
+        raise InputError(f"{name} must have shape {shape}, got {mat.shape}{why}")
     if not np.isfinite(mat.data).all():
         raise InputError(f"{name} must be finite (no NaN or inf)")
     mat.sum_duplicates()
@@ -194,7 +206,7 @@ class ConicProgram:
         n = q.shape[0]
         b = dense_vector(b, "b")
         m = b.shape[0]
-        A = _sparse_matrix(A, "A", (m, n))
+        A = _sparse_matrix(A, "A", (m, n), f" (rows: len(b) = {m}, columns: len(q) = {n})")
         cones = _cone_list(cones)
         total = sum(int(c.dim) for c in cones)
         if total != m:

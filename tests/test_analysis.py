@@ -523,3 +523,15 @@ def test_answers_do_not_depend_on_the_units_of_the_points(factor, jit):
             assert got.closed == ref.closed and got.margin == pytest.approx(ref.margin, rel=1e-7)
     finally:
         kernels.set_enabled(previous)
+
+
+@pytest.mark.parametrize("scale", [1e-9, 1e9])
+def test_a_torque_scale_far_from_the_grasp_is_refused_not_answered_wrongly(scale):
+    # the sphere grasp is closed (margin 1/3) whatever ρ, but with ρ = 1e9 its torque rows
+    # vanish beside the force rows and the rank test said "not closed"; with ρ = 1e-9 they
+    # swamped them and the null direction failed. Within a factor 1e6 the answer holds.
+    grasp = examples.sphere_three(0.5)
+    with pytest.raises(ValueError, match="scale must lie within a factor 1e\\+06"):
+        force_closure(grasp, scale=scale)
+    for ok in (1e-6, 1e6):
+        assert force_closure(grasp, scale=ok).margin == pytest.approx(1 / 3, rel=1e-6)

@@ -424,3 +424,13 @@ def test_solvers_package_exports():
         assert hasattr(solvers, name), name
     assert sorted(solvers.__all__) == sorted(set(solvers.__all__))
     assert all(hasattr(solvers, name) for name in solvers.__all__)
+
+
+def test_complex_and_ragged_data_are_refused_naming_the_argument():
+    # numpy would drop the imaginary part (a warning) or fail deep inside
+    with pytest.raises(ValueError, match="A must hold real numbers"):
+        ConicProgram([1.0, 1.0], np.eye(2) * 1j, [0.0, 0.0], [NonNeg(2)])
+    with pytest.raises(ValueError, match="q must be a 1-D array of real numbers"):
+        ConicProgram([1j, 1.0], np.eye(2), [0.0, 0.0], [NonNeg(2)])
+    with pytest.raises(ValueError, match="A must be a 2-D array or sparse matrix"):
+        ConicProgram([1.0, 1.0], [[0.0], [0.0, 0.0]], [0.0, 0.0], [NonNeg(2)])
