@@ -12,6 +12,7 @@ metrics do, so results carry the c and ρ used.
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -66,7 +67,7 @@ def reference(contacts: ContactSet, center: ArrayLike | None = None,
     else:
         c = center
     if scale is None:
-        r = float(row_norms(points - c).max()) if k else 0.0
+        r = _largest_norm(points - c) if k else 0.0
         rho = r if r > MIN_SCALE else 1.0
     else:
         rho = scale
@@ -77,6 +78,15 @@ def reference(contacts: ContactSet, center: ArrayLike | None = None,
                              f"torque rows (p − c) × f / ρ swamp or vanish beside the force "
                              f"rows and the rank test cannot tell; got {rho:g}")
     return c, rho
+
+
+def _largest_norm(r: np.ndarray) -> float:
+    """max ‖rᵢ‖ over the rows: the plain sum of squares, or `row_norms` where it would
+    overflow or underflow (points in units far from 1)."""
+    squares = float(np.einsum("ij,ij->i", r, r).max())
+    if 1e-280 < squares < 1e280:
+        return math.sqrt(squares)
+    return float(row_norms(r).max())
 
 
 def grasp_arrays(contacts: ContactSet, cone: str | int = "exact",
