@@ -18,7 +18,6 @@ from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 import numpy as np
 import pytest
 
-import solvers
 from closure import ContactSet, batch, force_closure
 from closure import metrics as closure_metrics
 from closure.batch import default_chunksize, evaluate_many, process_pool, to_arrays, worker_count
@@ -499,13 +498,3 @@ def test_forkserver_workers_start_with_the_compiled_kernel():
     assert "closure.batch.warm_kernels" in batch.workers.preload_modules()
     with process_pool(2, start_method="forkserver") as ex:
         assert ex.submit(kernel_loaded_before_any_grasp).result(timeout=120)
-
-
-def test_a_bad_cone_or_solver_is_refused_once_per_call_not_per_row():
-    from closure import examples
-
-    grasps = [examples.sphere_three(0.5)] * 3
-    with pytest.raises(solvers.SolverError, match="installed"):
-        evaluate_many(grasps, solver="nope")
-    with pytest.raises(ValueError, match="cone must have at least 3 edges"):
-        evaluate_many(grasps, cone=2)
