@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .tolerances import MAX_FRICTION
+from .validation import real_array
 
 FRICTIONLESS, HARD, SOFT = 0, 1, 2
 MODEL_NAMES = ("frictionless", "hard", "soft")
@@ -35,23 +36,8 @@ def cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-def _real(value, name, expected):
-    """``value`` as a new C-ordered float array; ValueError unless it holds real numbers.
-
-    Complex numbers, strings, booleans and objects are refused rather than
-    converted (numpy would drop an imaginary part or parse a string).
-    """
-    try:
-        raw = np.asarray(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be {expected}") from None
-    if raw.dtype.kind not in "iuf":
-        raise ValueError(f"{name} must be {expected} (real numbers), got dtype {raw.dtype}")
-    return np.array(raw, dtype=float, order="C")
-
-
 def _float_array(value, name):
-    return _real(value, name, "a (k, 2) or (k, 3) array of numbers")
+    return real_array(value, name, "a (k, 2) or (k, 3) array of numbers")
 
 
 def row_norms(X: np.ndarray) -> np.ndarray:
@@ -76,7 +62,7 @@ def check_reference(center: ArrayLike | None, scale: float | None,
     compiled kernel; docs/conventions.md, "Wrenches".
     """
     if center is not None:
-        c = _real(center, "center", f"a finite point of shape ({dim},)")
+        c = real_array(center, "center", f"a finite point of shape ({dim},)")
         if c.shape != (dim,) or not np.isfinite(c).all():
             raise ValueError(f"center must be a finite point of shape ({dim},), got {center!r}")
         c.flags.writeable = False
@@ -95,7 +81,7 @@ def check_reference(center: ArrayLike | None, scale: float | None,
 
 
 def _per_contact(value, k, name):
-    arr = _real(value, name, f"a number or an array of {k} numbers")
+    arr = real_array(value, name, f"a number or an array of {k} numbers")
     if arr.ndim == 0:
         arr = np.full(k, float(arr))
     if arr.shape != (k,):
@@ -336,13 +322,13 @@ class ContactSet:
         cones").
         """
         d = self.dim
-        R = _real(rotation, "rotation", f"a ({d}, {d}) rotation matrix")
+        R = real_array(rotation, "rotation", f"a ({d}, {d}) rotation matrix")
         if R.shape != (d, d) or not np.isfinite(R).all():
             raise ValueError(f"rotation must be a finite ({d}, {d}) matrix, got shape {R.shape}")
         if np.abs(R.T @ R - np.eye(d)).max() > 1e-9:
             raise ValueError("rotation must be orthogonal (RᵀR = I to 1e-9): a rigid motion "
                              "keeps the normals unit and the cones undistorted")
-        t = np.zeros(d) if translation is None else _real(translation, "translation",
+        t = np.zeros(d) if translation is None else real_array(translation, "translation",
                                                            f"a point of shape ({d},)")
         if t.shape != (d,) or not np.isfinite(t).all():
             raise ValueError(f"translation must be a finite point of shape ({d},), "

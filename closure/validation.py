@@ -32,7 +32,7 @@ def real_number(value, name: str, minimum: float | None = None, strict: bool = F
 
 
 def real_array(value, name: str, expected: str) -> np.ndarray:
-    """``value`` as a new float array; ValueError naming ``name`` unless it holds real numbers.
+    """``value`` as a new C-ordered float array; ValueError naming ``name`` unless it is real.
 
     Strings, booleans, complex numbers and ragged or object input are refused
     rather than converted (numpy would parse a string or drop an imaginary
@@ -45,7 +45,7 @@ def real_array(value, name: str, expected: str) -> np.ndarray:
         raise ValueError(f"{name} must be {expected}") from None
     if raw.dtype.kind not in "iuf":
         raise ValueError(f"{name} must be {expected} of real numbers, got dtype {raw.dtype}")
-    return np.array(raw, dtype=float)
+    return np.array(raw, dtype=float, order="C")
 
 
 __all__ = ["real_number", "real_array"]

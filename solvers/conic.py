@@ -94,12 +94,7 @@ def dense_vector(value: ArrayLike, name: str, size: int | None = None) -> np.nda
         (a ValueError) naming `name` when `value` is not numbers, not 1-D,
         of another length, or not finite.
     """
-    try:
-        complex_values = np.iscomplexobj(value)
-    except (TypeError, ValueError):
-        raise InputError(f"{name} must be a 1-D array of numbers") from None
-    if complex_values:
-        raise InputError(f"{name} must be a 1-D array of real numbers, got complex values")
+    _refuse_complex(value, name, "a 1-D array of real numbers")
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -113,13 +108,18 @@ def dense_vector(value: ArrayLike, name: str, size: int | None = None) -> np.nda
     return arr
 
 
-def _sparse_matrix(value, name, shape=None, why=""):
+def _refuse_complex(value, name, expected):
+    """InputError naming `name` for complex values or data numpy cannot make an array of."""
     try:
         complex_values = np.iscomplexobj(value.data if sp.issparse(value) else value)
     except (TypeError, ValueError):
-        raise InputError(f"{name} must be a 2-D array or sparse matrix of numbers") from None
+        raise InputError(f"{name} must be {expected}") from None
     if complex_values:
-        raise InputError(f"{name} must hold real numbers, got complex values")
+        raise InputError(f"{name} must be {expected}, got complex values")
+
+
+def _sparse_matrix(value, name, shape=None, why=""):
+    _refuse_complex(value, name, "a 2-D array or sparse matrix of real numbers")
     try:
         mat = sp.csc_matrix(value, dtype=float)
     except (TypeError, ValueError) as exc:

@@ -428,9 +428,9 @@ def test_solvers_package_exports():
 
 def test_complex_and_ragged_data_are_refused_naming_the_argument():
     # numpy would drop the imaginary part (a warning) or fail deep inside
-    with pytest.raises(ValueError, match="A must hold real numbers"):
+    with pytest.raises(ValueError, match="A must be a 2-D array or sparse matrix of real numbers"):
         ConicProgram([1.0, 1.0], np.eye(2) * 1j, [0.0, 0.0], [NonNeg(2)])
     with pytest.raises(ValueError, match="q must be a 1-D array of real numbers"):
         ConicProgram([1j, 1.0], np.eye(2), [0.0, 0.0], [NonNeg(2)])
-    with pytest.raises(ValueError, match="A must be a 2-D array or sparse matrix"):
+    with pytest.raises(ValueError, match="A must be a 2-D array or sparse matrix of real"):
         ConicProgram([1.0, 1.0], [[0.0], [0.0, 0.0]], [0.0, 0.0], [NonNeg(2)])
