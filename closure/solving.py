@@ -8,7 +8,10 @@ The one home of the toolkit's solver-reuse policy:
 - `FAST_SETTINGS`: the settings of the pooled solvers, per backend;
 - `MARGIN_POOL` and `POLAR_POOL`: prepared solvers shared by the grasps of one
   program structure (only the numbers of A, b or q change between them), per
-  thread, through `take` and `PreparedPool.give`.
+  thread, through `take` and `PreparedPool.give`;
+- `solve_in_order`: the fallback loop, in which a backend that raises or whose
+  answer fails its check hands over to the next, with `fallback_options`;
+- `check_solver`: the backend name and common options, checked before any work.
 """
 
 from __future__ import annotations
