@@ -73,6 +73,8 @@ def solver_options(options: dict) -> dict:
     """
     if "solver_tol" not in options:
         return options
+    if options["solver_tol"] is not None:
+        real_number(options["solver_tol"], "solver_tol", 0.0)
     out = dict(options)
     out["tol"] = out.pop("solver_tol")
     return out

@@ -32,6 +32,7 @@ from .errors import SynthesisError
 from .programs import milp_program, simplex_vertices, sparse_program, support_program
 from .results import ClosureResult, Existence, Synthesis
 from .solving import check_solver
+from .validation import real_number
 from .wrenches import basis_wrenches, reference
 
 if TYPE_CHECKING:
@@ -293,10 +294,7 @@ def _milp(system, margin, max_fingers, time_limit):
 
 
 def _number(value, name):
-    try:
-        return float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    return real_number(value, name)
 
 
 def check_synthesis_arguments(candidates: ContactSet, method: str, margin: float,

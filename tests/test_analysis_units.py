@@ -46,3 +46,8 @@ def test_a_torque_scale_far_from_the_grasp_is_refused_not_answered_wrongly(scale
         force_closure(grasp, scale=scale)
     for ok in (1e-6, 1e6):
         assert force_closure(grasp, scale=ok).margin == pytest.approx(1 / 3, rel=1e-6)
+
+
+def test_a_bad_solver_tol_is_named_as_given():
+    with pytest.raises(ValueError, match="^solver_tol must be a finite number >= 0"):
+        force_closure(examples.sphere_three(0.5), solver_tol=float("nan"))

@@ -221,3 +221,10 @@ def test_bounds_linf_and_degenerate():
     two = sphere_grasp(0, k=2)
     b = M.epsilon_bounds(two, 8)
     assert b.lo == b.hi == 0.0
+
+
+def test_epsilon_bounds_names_m_not_cone():
+    from closure import examples
+
+    with pytest.raises(ValueError, match="^m must have at least 3 edges, got 2"):
+        M.epsilon_bounds(examples.sphere_three(0.5), m=2)

@@ -379,3 +379,10 @@ def test_arguments_a_method_would_ignore_are_refused():
     with pytest.raises(ValueError, match="order must list each of the indices"):
         prune_redundant(cands, indices=[0, 1, 2], order=[0, 1])
     assert exists_closure(cands).exists          # the defaults are not "given"
+
+
+@pytest.mark.parametrize("arg, value", [("margin", "0.01"), ("time_limit", "1")])
+def test_strings_for_numbers_are_refused(arg, value):
+    cands = shapes.polygon([[0, 0], [3, 0], [3, 2], [0, 2]]).sample_boundary(n=20)
+    with pytest.raises(ValueError, match=f"{arg} must be a finite number"):
+        synthesize(cands, method="milp", **{arg: value})

@@ -304,9 +304,12 @@ def epsilon_bounds(contacts: ContactSet, m: int, norm: str = "l1",
         In the plane the cone is exact, so lo = hi = epsilon.
     """
     norm = _check_norm(norm)
-    m = check_cone(m)
-    if m == "exact":
-        raise ValueError("m must be a number of edges >= 3, got 'exact'")
+    if isinstance(m, str):
+        raise ValueError(f"m must be a number of edges >= 3, got {m!r}")
+    try:
+        m = check_cone(m)
+    except ValueError as exc:
+        raise ValueError(f"m: {exc}".replace("m: cone must", "m must")) from None
     g = MetricContext(contacts, m, center, scale)
     model = contacts.model_codes
     if ((model == SOFT) & ((contacts.friction > 0) | (contacts.torsion > 0))).any():
