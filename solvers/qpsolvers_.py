@@ -43,6 +43,7 @@ from .backend import (
 from .conic import ConicProgram, ProgramClass
 from .errors import InputError, SolverError
 from .options import native_options
+from .qpsolvers_status import iterations_of, native_status
 from .solution import Solution, Status
 
 #: solvers whose qpsolvers interface requires P positive definite (by their
@@ -72,51 +73,6 @@ _DEFAULTS = {
 
 #: the solver's default tolerance, used for the KKT check when no ``tol`` is given
 _DEFAULT_TOL = {"osqp": 1e-6, "scs": 1e-4, "proxqp": 1e-5, "daqp": 1e-6, "highs": 1e-7}
-
-_NATIVE_STATUS = {
-    "Solved": Status.OPTIMAL,
-    "AlmostSolved": Status.OPTIMAL_INACCURATE,
-    "PrimalInfeasible": Status.INFEASIBLE,
-    "AlmostPrimalInfeasible": Status.INFEASIBLE_INACCURATE,
-    "DualInfeasible": Status.UNBOUNDED,
-    "AlmostDualInfeasible": Status.UNBOUNDED_INACCURATE,
-    "MaxIterations": Status.ITERATION_LIMIT,
-    "MaxTime": Status.TIME_LIMIT,
-    "NumericalError": Status.NUMERICAL_ERROR,
-    "InsufficientProgress": Status.NUMERICAL_ERROR,
-    "CallbackTerminated": Status.INTERRUPTED,
-    "Unsolved": Status.UNKNOWN,
-    "OSQP_SOLVED": Status.OPTIMAL,
-    "OSQP_SOLVED_INACCURATE": Status.OPTIMAL_INACCURATE,
-    "OSQP_PRIMAL_INFEASIBLE": Status.INFEASIBLE,
-    "OSQP_PRIMAL_INFEASIBLE_INACCURATE": Status.INFEASIBLE_INACCURATE,
-    "OSQP_DUAL_INFEASIBLE": Status.UNBOUNDED,
-    "OSQP_DUAL_INFEASIBLE_INACCURATE": Status.UNBOUNDED_INACCURATE,
-    "OSQP_MAX_ITER_REACHED": Status.ITERATION_LIMIT,
-    "OSQP_TIME_LIMIT_REACHED": Status.TIME_LIMIT,
-    "OSQP_NON_CVX": Status.NUMERICAL_ERROR,
-    "OSQP_SIGINT": Status.INTERRUPTED,
-    "OSQP_UNSOLVED": Status.UNKNOWN,
-    "PIQP_SOLVED": Status.OPTIMAL,
-    "PIQP_PRIMAL_INFEASIBLE": Status.INFEASIBLE,
-    "PIQP_DUAL_INFEASIBLE": Status.UNBOUNDED,
-    "PIQP_MAX_ITER_REACHED": Status.ITERATION_LIMIT,
-    "PIQP_NUMERICS": Status.NUMERICAL_ERROR,
-    "PIQP_UNSOLVED": Status.UNKNOWN,
-    "PROXQP_SOLVED": Status.OPTIMAL,
-    "PROXQP_PRIMAL_INFEASIBLE": Status.INFEASIBLE,
-    "PROXQP_DUAL_INFEASIBLE": Status.UNBOUNDED,
-    "PROXQP_MAX_ITER_REACHED": Status.ITERATION_LIMIT,
-    "PROXQP_SOLVED_CLOSEST_PRIMAL_FEASIBLE": Status.INFEASIBLE_INACCURATE,
-    "PROXQP_NOT_RUN": Status.UNKNOWN,
-}
-_SCS_STATUS = {
-    1: Status.OPTIMAL, 2: Status.OPTIMAL_INACCURATE, -1: Status.UNBOUNDED,
-    -6: Status.UNBOUNDED_INACCURATE, -2: Status.INFEASIBLE, -7: Status.INFEASIBLE_INACCURATE,
-    -3: Status.NUMERICAL_ERROR, -4: Status.NUMERICAL_ERROR, -5: Status.INTERRUPTED,
-    0: Status.UNKNOWN,
-}
-
 
 def _Problem(*args):
     from qpsolvers import Problem
@@ -191,41 +147,6 @@ def make(name: str) -> QpsolversBackend:
 
         silence_banner()
     return QpsolversBackend(key)
-
-
-def _native_status(solver, extras):
-    if solver == "scs":
-        status = _SCS_STATUS.get(extras.get("status_val"))
-        text = str(extras.get("status", ""))
-        if status is not None and "inaccurate" in text:
-            if "max_iters" in text:
-                return Status.ITERATION_LIMIT
-            if "time_limit" in text:
-                return Status.TIME_LIMIT
-        return status
-    if solver == "clarabel":
-        raw = extras.get("status")
-    elif solver == "osqp":
-        info = extras.get("info")
-        if info is None:
-            return None
-        import osqp
-
-        try:
-            raw = osqp.SolverStatus(int(info.status_val)).name
-        except ValueError:
-            return Status.UNKNOWN
-    elif solver in ("piqp", "proxqp"):
-        info = extras.get("info")
-        raw = info.status.name if info is not None else None
-    else:
-        return None
-    if raw is None:
-        return None
-    name = str(raw).rpartition(".")[2]
-    if name == "PIQP_INVALID_SETTINGS":
-        raise SolverError("PIQP rejected its settings (PIQP_INVALID_SETTINGS)", "qpsolvers:piqp")
-    return _NATIVE_STATUS.get(name, Status.UNKNOWN)
 
 
 def _kkt_ok(program, layout, x, y, eps):
@@ -403,7 +324,7 @@ class QpsolversBackend(Backend):
         """The Answer for qpsolvers' `result` (status read or inferred, then checked)."""
         extras = result.extras or {}
         found = bool(result.found)
-        status = _native_status(self.solver, extras)
+        status = native_status(self.solver, extras)
         if status is None:
             if found:
                 status = Status.OPTIMAL
@@ -437,7 +358,7 @@ class QpsolversBackend(Backend):
             out["status"] = str(extras.get("status", getattr(extras.get("info"), "status", "")))
         if caught:
             out["warnings"] = [str(w.message) for w in caught]
-        return Answer(status, x, y, objective, _iterations(extras), out)
+        return Answer(status, x, y, objective, iterations_of(extras), out)
 
 
 class _Layout:
@@ -486,18 +407,3 @@ class _Layout:
         if self.A_eq is not None:
             b_eq = b if self.G is None else b[self.eq]
         return _Problem(self.P, program.q, self.G, h, self.A_eq, b_eq)
-
-
-def _iterations(extras):
-    info = extras.get("info")
-    for source, key in ((info, "iter"), (info, "iterations"), (extras, "iter"),
-                        (extras, "iterations")):
-        if source is None:
-            continue
-        value = source.get(key) if isinstance(source, dict) else getattr(source, key, None)
-        if value is not None:
-            try:
-                return int(np.ravel(value)[0])
-            except (TypeError, ValueError, IndexError):
-                return None
-    return None
